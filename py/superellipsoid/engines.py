@@ -2,12 +2,13 @@
 import math
 
 from yade import O
-from yade.wrapper import (Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ForceResetter, Ig2_Box_Sphere_ScGeom,
-                          Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_ScGeom, Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_ScGeom,
-                          Ig2_Sphere_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_ScGeom,
-                          Ig2_Wall_Superellipsoid_SuperellipsoidGeom, InteractionLoop, Ip2_FrictMat_FrictMat_MindlinPhys,
-                          Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_ScGeom_MindlinPhys_Mindlin, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin,
-                          MatchMaker, NewtonIntegrator, Sphere, Superellipsoid, SuperellipsoidCollider)
+from yade.minieigenHP import Vector3
+from yade.wrapper import (Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ClumpContactGroups, ForceResetter,
+                          Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_SuperellipsoidGeom,
+                          Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
+                          Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom,
+                          InteractionLoop, Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, NewtonIntegrator,
+                          Sphere, Superellipsoid, SuperellipsoidCollider)
 
 
 def _restitution(value):
@@ -25,16 +26,19 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	:param gravity: gravitational acceleration [m/s^2].
 	:param float damping: NewtonIntegrator's numerical (non-viscous) damping [-], 0 for physical runs.
 	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1]; sets the viscous damping of
-	    Hertz-Mindlin for super-ellipsoids (Ip2_FrictMat_FrictMat_SuperellipsoidPhys) and for spheres and clump members
-	    (YADE's Ip2_FrictMat_FrictMat_MindlinPhys, same Thornton 2013 relation), so both models share one physics.
-	:param float rollingFriction: rolling resistance coefficient of super-ellipsoid contacts [-] (0: none).
-	:param bool linear: linear spring-dashpot for super-ellipsoid contacts instead of Hertz-Mindlin (needs normalStiffness [N/m]).
+	    every contact, between the bodies as a whole (a clump's mass for its members, several member contacts with the
+	    same body sharing one dashpot, see ClumpContactGroups).
+	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none).
+	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-].
 	:param int maxIterations: Newton iteration cap.
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step.
-	:return: [ForceResetter, InteractionLoop, NewtonIntegrator]; the loop is labelled
-	    ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
+	:return: [ForceResetter, SuperellipsoidCollider, ClumpContactGroups, InteractionLoop, NewtonIntegrator]; the loop is
+	    labelled ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
+
+	Every contact, super-ellipsoids and spheres (free or clump members) alike, is a SuperellipsoidGeom handled by one Ip2
+	and one law, so that the super-ellipsoid and multi-sphere models get exactly the same contact physics.
 
 	The collider is a :yref:`SuperellipsoidCollider`: YADE's InsertionSortCollider reruns only when bodies translate,
 	while a rotating elongated particle changes its box in place; this one also reruns after rotations.
@@ -44,13 +48,15 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 		raise ValueError("damping must be in [0, 1), got %r" % (damping,))
 	if not (math.isfinite(float(rollingFriction)) and float(rollingFriction) >= 0):
 		raise ValueError("rollingFriction must be finite and >= 0, got %r" % (rollingFriction,))
+	if not (math.isfinite(float(normalStiffness)) and float(normalStiffness) >= 0):
+		raise ValueError("normalStiffness must be finite and >= 0 [N/m], got %r" % (normalStiffness,))
 	if linear and not float(normalStiffness) > 0:
 		raise ValueError("linear=True needs normalStiffness > 0 [N/m], got %r" % (normalStiffness,))
-	sphereMatch = MatchMaker(algo='val', val=restitution)
 	ig2Settings = dict(relativeTolerance=relativeTolerance, maxIterations=maxIterations)
 	return [
 	        ForceResetter(),
 	        SuperellipsoidCollider([Bo1_Superellipsoid_Aabb(), Bo1_Sphere_Aabb(), Bo1_Facet_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=verletDist),
+	        ClumpContactGroups(),
 	        InteractionLoop(
 	                [
 	                        Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom(label='superellipsoidIg2', **ig2Settings),
@@ -58,17 +64,13 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	                        Ig2_Wall_Superellipsoid_SuperellipsoidGeom(),
 	                        Ig2_Facet_Superellipsoid_SuperellipsoidGeom(),
 	                        Ig2_Box_Superellipsoid_SuperellipsoidGeom(),
-	                        Ig2_Sphere_Sphere_ScGeom(),
-	                        Ig2_Wall_Sphere_ScGeom(hertzian=True),
-	                        Ig2_Facet_Sphere_ScGeom(hertzian=True),
-	                        Ig2_Box_Sphere_ScGeom(),
+	                        Ig2_Sphere_Sphere_SuperellipsoidGeom(),
+	                        Ig2_Wall_Sphere_SuperellipsoidGeom(),
+	                        Ig2_Facet_Sphere_SuperellipsoidGeom(),
+	                        Ig2_Box_Sphere_SuperellipsoidGeom(),
 	                ],
-	                [
-	                        Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=restitution, rollingFriction=rollingFriction, linear=linear,
-	                                                                 normalStiffness=normalStiffness,
-	                                                                 sphereFunctor=Ip2_FrictMat_FrictMat_MindlinPhys(en=sphereMatch, es=sphereMatch))
-	                ],
-	                [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin(), Law2_ScGeom_MindlinPhys_Mindlin()],
+	                [Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=restitution, rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness)],
+	                [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
 	                label='superellipsoidLoop'),
 	        NewtonIntegrator(gravity=gravity, damping=damping),
 	]
@@ -81,27 +83,115 @@ def rayleighTimeStep(size, density, young, poisson):
 	return math.pi * size * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
 
 
-def _smallestSize(shape):
-	if isinstance(shape, Superellipsoid):
-		return min(shape.halfLengths)
+def hertzContactTime(mass, radius, effectiveYoung, velocity, flatWidths=None):
+	"""Duration [s] of an undamped Hertzian impact: reduced mass [kg], Hertz radius R* [m], E* [Pa], normal impact
+	velocity [m/s]. With `flatWidths` (w1, w2) [m] the contact is between flat faces of those half-widths, where the
+	contact law bounds R* by w1 w2 / overlap (see Ig2_Superellipsoid_Base) and the force becomes linear in the overlap,
+	F = 4/3 E* sqrt(w1 w2) overlap: then the duration is that of the spring, pi sqrt(m / k)."""
+	if flatWidths is not None:
+		return linearContactTime(mass, 4.0 / 3.0 * effectiveYoung * math.sqrt(flatWidths[0] * flatWidths[1]))
+	return 2.868 * (mass * mass / (radius * effectiveYoung * effectiveYoung * velocity))**0.2
+
+
+def linearContactTime(mass, stiffness):
+	"""Duration [s] of an undamped linear-spring impact, pi sqrt(m / k), for a reduced mass [kg] and stiffness [N/m]."""
+	return math.pi * math.sqrt(mass / stiffness)
+
+
+def _flatSurface(shape):
+	"""(Hertz radius R [m] of the flattest curved part, flat-face half-widths or None) of a super-ellipsoid or sphere."""
 	if isinstance(shape, Sphere):
-		return shape.radius
+		return shape.radius, None
+	a, b, c = sorted(shape.halfLengths, reverse=True)
+	if max(shape.shapeIndices) > 2:
+		return None, (a, b)  # zero curvature at the centre of the face across the smallest half-length
+	return a * b / c, None  # ellipsoid: principal radii a^2/c and b^2/c at the pole of its smallest half-length
+
+
+def _membersOnAPlane(clump, peakOverlap):
+	"""Largest number of a clump's members that touch a plane together, over planes normal to the clump's principal
+	axes: those whose lowest point is within `peakOverlap` [m] of the clump's."""
+	members = [O.bodies[i] for i in clump.shape.members.keys()]
+	most = 1
+	for k in range(3):
+		axis = clump.state.ori * Vector3.Unit(k)
+		for sense in (1, -1):
+			lowest = [sense * (m.state.pos - clump.state.pos).dot(axis) - m.shape.radius for m in members]
+			most = max(most, sum(1 for h in lowest if h - min(lowest) < peakOverlap))
+	return most
+
+
+def _contactDuration(carrier, surfaces, velocity, law):
+	"""Duration [s] of the stiffest contact a dynamic body makes: a head-on impact at `velocity` with an identical body,
+	through the stiffest of its `surfaces` (super-ellipsoid or sphere bodies: itself, or a clump's members); the members
+	of a clump that touch a plane together act in parallel (n springs: k -> n k; n Hertz contacts: E* -> n E*)."""
+	mass = 0.5 * carrier.state.mass
+	parallel = 1
+	if law is not None and law.linear:
+		duration = linearContactTime(mass, law.normalStiffness)
+		exponent = -0.5
+	else:
+		durations = []
+		for s in surfaces:
+			radius, flatWidths = _flatSurface(s.shape)
+			durations.append(hertzContactTime(mass, 0.5 * radius if radius else None, s.mat.young / (2 * (1 - s.mat.poisson**2)), velocity, flatWidths))
+		duration = min(durations)
+		exponent = -0.4
+	if carrier.isClump:
+		parallel = _membersOnAPlane(carrier, 3 * 0.34 * velocity * duration)  # within 3 x the peak overlap 0.34 v t_c of one Hertz contact
+	return duration * parallel**exponent
+
+
+def _contactLaw():
+	"""The Ip2_FrictMat_FrictMat_SuperellipsoidPhys of O.engines' interaction loop, or None."""
+	for engine in O.engines:
+		for functor in getattr(getattr(engine, 'physDispatcher', None), 'functors', []):
+			if isinstance(functor, Ip2_FrictMat_FrictMat_SuperellipsoidPhys):
+				return functor
 	return None
 
 
-def criticalTimeStep(safety=0.2, bodies=None):
-	"""A safe time step [s] for O.dt: safety times the smallest Rayleigh time step over the dynamic super-ellipsoids and
-	spheres (clump members included) of `bodies` (default O.bodies), from each one's smallest half-length (or radius),
-	density, Young's modulus and Poisson's ratio. A fraction 0.1-0.3 of the Rayleigh step is the usual DEM practice for
-	dense Hertzian packings. Raises ValueError when there is no such body."""
-	if not (0 < safety <= 1):
-		raise ValueError("safety must be in (0, 1], got %r" % (safety,))
-	steps = []
+def _fallVelocity(bodies):
+	"""A stated estimate of the fastest impact [m/s]: the largest of 1 m/s, the fastest body's speed and the speed of a
+	fall through the scene's height along the gravity of O.engines' NewtonIntegrator."""
+	gravity = next((e.gravity for e in O.engines if isinstance(e, NewtonIntegrator)), None)
+	fastest = max([b.state.vel.norm() for b in bodies if b.dynamic] + [1.0])
+	if gravity is None or gravity.norm() == 0:
+		return fastest
+	down = gravity.normalized()
+	heights = [b.state.pos.dot(down) for b in O.bodies if b]
+	return max(fastest, math.sqrt(2 * gravity.norm() * (max(heights) - min(heights))))
+
+
+def criticalTimeStep(fraction=0.02, impactVelocity=None, bodies=None):
+	"""A time step [s] for O.dt from the contact physics: `fraction` of the shortest contact duration in the scene.
+
+	Rule: for each dynamic super-ellipsoid, sphere and clump of `bodies` (default O.bodies), the stiffest contact it can
+	make is a head-on impact at `impactVelocity` with an identical body (reduced mass m/2, E* = E / (2 (1 - nu^2))):
+	Hertz with R* = R/2, R the Hertz radius of its flattest curved part (sphere or clump member: its radius; ellipsoid
+	a >= b >= c: ab/c, ellipticity ignored, which changes the duration by < 2 %); a flat face (shape index > 2) makes a
+	contact linear in the overlap, F = 4/3 E* sqrt(a b) overlap (the law's bound of the contact width by the body's);
+	with the linear law (``engines(linear=True)``) the spring ``normalStiffness``. A clump's mass is the whole clump's,
+	with the radius of its largest member. The duration is that of the undamped impact (Hertz: 2.868 (m*^2 / (R* E*^2
+	v))^(1/5); spring: pi sqrt(m*/k)); damping lengthens it.
+
+	:param float fraction: fraction of the contact duration [-], in (0, 0.5]; the default 0.1 gives rebounds within 1 %
+	    of the converged ones (README, time-step table).
+	:param float impactVelocity: the fastest normal impact expected [m/s]; None: the largest of 1 m/s, the fastest
+	    body's speed and the speed of a fall through the scene's height (along gravity).
+	:raises ValueError: when there is no dynamic super-ellipsoid or sphere, or for a bad fraction or velocity.
+	"""
+	if not (math.isfinite(fraction) and 0 < fraction <= 0.5):
+		raise ValueError("fraction must be in (0, 0.5], got %r" % (fraction,))
+	carriers = {}  # a clump's members share their clump
 	for b in (O.bodies if bodies is None else bodies):
-		size = _smallestSize(b.shape) if b and b.shape else None
-		if size is None or not (b.dynamic or b.isClumpMember):
-			continue
-		steps.append(rayleighTimeStep(size, b.mat.density, b.mat.young, b.mat.poisson))
-	if not steps:
+		if b and isinstance(b.shape, (Sphere, Superellipsoid)) and (b.dynamic or b.isClumpMember):
+			carriers.setdefault(b.clumpId if b.isClumpMember else b.id, []).append(b)
+	if not carriers:
 		raise ValueError("criticalTimeStep: no dynamic super-ellipsoid or sphere in the scene")
-	return safety * min(steps)
+	velocity = _fallVelocity([O.bodies[i] for i in carriers]) if impactVelocity is None else float(impactVelocity)
+	if not (math.isfinite(velocity) and velocity > 0):
+		raise ValueError("impactVelocity must be > 0 [m/s], got %r" % (impactVelocity,))
+	law = _contactLaw()
+	durations = [_contactDuration(O.bodies[i], surfaces, velocity, law) for i, surfaces in carriers.items()]
+	return fraction * min(durations)

@@ -43,6 +43,8 @@ struct ContactKinematics {
 	Vec3   relativeAngularVelocity { 0, 0, 0 }; // body 2 - body 1 [rad/s]
 	double dt { 0 };                    // time step [s]
 	double rollingInertia { 0 };        // effective moment of inertia for relative rolling about the contact [kg m^2]
+	double parallelStiffness { 0 };     // normal stiffness of the other contacts between the same two bodies [N/m]: the
+	                                    // dashpots act in parallel, this one sees the share kn / (kn + parallel) of the mass
 };
 
 // History carried by the contact between steps (already rotated into the current contact plane by the caller).

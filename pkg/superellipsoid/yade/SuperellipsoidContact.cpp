@@ -8,7 +8,8 @@ namespace yade {
 
 YADE_PLUGIN((SuperellipsoidGeom)(Ig2_Superellipsoid_Base)(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom)(
         Ig2_Sphere_Superellipsoid_SuperellipsoidGeom)(Ig2_Wall_Superellipsoid_SuperellipsoidGeom)(Ig2_Facet_Superellipsoid_SuperellipsoidGeom)(
-        Ig2_Box_Superellipsoid_SuperellipsoidGeom));
+        Ig2_Box_Superellipsoid_SuperellipsoidGeom)(Ig2_Sphere_Sphere_SuperellipsoidGeom)(Ig2_Wall_Sphere_SuperellipsoidGeom)(
+        Ig2_Facet_Sphere_SuperellipsoidGeom)(Ig2_Box_Sphere_SuperellipsoidGeom));
 
 CREATE_LOGGER(Ig2_Superellipsoid_Base);
 
@@ -206,35 +207,66 @@ bool Ig2_Sphere_Superellipsoid_SuperellipsoidGeom::go(
 	return solvePair(*this, sphereAsSuperellipsoid(radius), paramsOf(shape2), sphereCurvature(radius), sizeScale, s1, s2, shift2, force, c);
 }
 
-/* Boundaries: analytic, body 1 is flat (zero curvature) */
+/* Spheres */
 
-namespace {
-	template <class Functor>
-	bool storeBoundaryContact(
-	        Functor& functor, const sqmath::ContactPoint& contact, const shared_ptr<Shape>& particle, const State& s1, const State& s2, bool force,
-	        const shared_ptr<Interaction>& c)
-	{
-		if (!contact.overlapping && !c->isReal() && !force) return false;
-		const Real radius = functor.hertzRadiusFor(
-		        sqmath::Mat3::Zero(), sqmath::globalCurvature(paramsOf(particle), poseOf(s2), contact.point2), toYade(contact.normal), boundingRadiusOf(particle));
-		return functor.store(contact, s1, s2, radius, force, c);
-	}
-}
-
-bool Ig2_Wall_Superellipsoid_SuperellipsoidGeom::go(
+bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
         const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
         const shared_ptr<Interaction>& c)
 {
-	const Wall& wall = static_cast<const Wall&>(*shape1);
-	const int   axis = wall.axis;
-	const Real  side = wall.sense != 0 ? Real(wall.sense) : (s2.pos[axis] + shift2[axis] >= s1.pos[axis] ? 1. : -1.);
-	Vector3r    planeNormal = Vector3r::Zero();
-	planeNormal[axis]       = side;
-	const auto contact      = sqmath::superellipsoidPlane(paramsOf(shape2), poseOf(s2, shift2), toMath(s1.pos), toMath(planeNormal));
-	return storeBoundaryContact(*this, contact, shape2, s1, s2, force, c);
+	const Real     r1 = static_cast<const Sphere&>(*shape1).radius, r2 = static_cast<const Sphere&>(*shape2).radius;
+	const Vector3r d  = s2.pos + shift2 - s1.pos;
+	const Real     distance = d.norm();
+	if (!force && !c->isReal() && distance >= r1 + r2) return false;
+	sqmath::ContactPoint contact;
+	contact.normal       = distance > 0 ? toMath(d / distance) : sqmath::Vec3::UnitZ();
+	contact.depth        = r1 + r2 - distance;
+	contact.overlapping  = contact.depth > 0;
+	contact.point1       = toMath(s1.pos) + r1 * contact.normal;
+	contact.point2       = toMath(s2.pos + shift2) - r2 * contact.normal;
+	contact.contactPoint = 0.5 * (contact.point1 + contact.point2);
+	return store(contact, s1, s2, r1 * r2 / (r1 + r2), force, c);
 }
 
+/* Boundaries: analytic, body 1 is flat (zero curvature) */
+
 namespace {
+	// A particle as the boundary functors see it: its shape in the math library's terms, its bounding radius, and its
+	// curvature at a surface point (constant for a sphere).
+	struct Particle {
+		sqmath::ShapeParams params;
+		Real                boundingRadius;
+		bool                isSphere;
+		sqmath::Mat3        curvatureAt(const sqmath::Pose& pose, const sqmath::Vec3& point) const
+		{
+			return isSphere ? sphereCurvature(boundingRadius) : sqmath::globalCurvature(params, pose, point);
+		}
+	};
+	Particle particleOf(const Superellipsoid& s) { return { s.params(), s.boundingRadius(), false }; }
+	Particle particleOf(const Sphere& s) { return { sphereAsSuperellipsoid(s.radius), s.radius, true }; }
+
+	template <class Functor>
+	bool storeBoundaryContact(
+	        Functor& functor, const sqmath::ContactPoint& contact, const Particle& particle, const sqmath::Pose& pose, const State& s1, const State& s2,
+	        bool force, const shared_ptr<Interaction>& c)
+	{
+		if (!contact.overlapping && !c->isReal() && !force) return false;
+		const Real radius = functor.hertzRadiusFor(sqmath::Mat3::Zero(), particle.curvatureAt(pose, contact.point2), toYade(contact.normal), particle.boundingRadius);
+		return functor.store(contact, s1, s2, radius, force, c);
+	}
+
+	template <class Functor>
+	bool wallContact(Functor& functor, const Wall& wall, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
+	                 const shared_ptr<Interaction>& c)
+	{
+		const int  axis = wall.axis;
+		const Real side = wall.sense != 0 ? Real(wall.sense) : (s2.pos[axis] + shift2[axis] >= s1.pos[axis] ? 1. : -1.);
+		Vector3r   planeNormal = Vector3r::Zero();
+		planeNormal[axis]      = side;
+		const sqmath::Pose pose    = poseOf(s2, shift2);
+		const auto         contact = sqmath::superellipsoidPlane(particle.params, pose, toMath(s1.pos), toMath(planeNormal));
+		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
+	}
+
 	// Bit mask of the facet's edges shared with coplanar facets, as found by the scene's SuperellipsoidCollider (none
 	// without one). A scan of the few engines, cheaper than the contact itself.
 	unsigned coplanarEdgesOf(const Scene& scene, Body::id_t facetId)
@@ -243,29 +275,46 @@ namespace {
 			if (const auto* c = dynamic_cast<const SuperellipsoidCollider*>(e.get())) return c->coplanarFacetEdges(facetId);
 		return 0;
 	}
+
+	template <class Functor>
+	bool facetContact(Functor& functor, const Facet& facet, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
+	                  const shared_ptr<Interaction>& c)
+	{
+		const sqmath::Vec3 origin = toMath(s1.pos);
+		const sqmath::Quat ori    = toMath(s1.ori);
+		const sqmath::Vec3 v0 = origin + ori * toMath(facet.vertices[0]), v1 = origin + ori * toMath(facet.vertices[1]),
+		                   v2 = origin + ori * toMath(facet.vertices[2]);
+		const sqmath::Pose pose    = poseOf(s2, shift2);
+		const auto         contact = sqmath::superellipsoidTriangle(particle.params, pose, v0, v1, v2, coplanarEdgesOf(*functor.scene, c->getId1()));
+		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
+	}
+
+	template <class Functor>
+	bool boxContact(Functor& functor, const Box& box, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
+	                const shared_ptr<Interaction>& c)
+	{
+		const sqmath::Pose pose    = poseOf(s2, shift2);
+		const auto         contact = sqmath::superellipsoidBox(particle.params, pose, toMath(s1.pos), toMath(s1.ori), toMath(box.extents));
+		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
+	}
 }
 
-bool Ig2_Facet_Superellipsoid_SuperellipsoidGeom::go(
-        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
-        const shared_ptr<Interaction>& c)
-{
-	const Facet&               facet = static_cast<const Facet&>(*shape1);
-	const sqmath::Vec3         origin = toMath(s1.pos);
-	const sqmath::Quat         ori    = toMath(s1.ori);
-	const sqmath::Vec3         v0 = origin + ori * toMath(facet.vertices[0]), v1 = origin + ori * toMath(facet.vertices[1]),
-	                   v2 = origin + ori * toMath(facet.vertices[2]);
-	const unsigned coplanarEdges = coplanarEdgesOf(*scene, c->getId1());
-	const auto     contact = sqmath::superellipsoidTriangle(paramsOf(shape2), poseOf(s2, shift2), v0, v1, v2, coplanarEdges);
-	return storeBoundaryContact(*this, contact, shape2, s1, s2, force, c);
-}
+// Each boundary functor: the boundary's contact with body 2 seen as a Particle.
+#define SUPERELLIPSOID_BOUNDARY_GO(Functor, BoundaryShape, ParticleShape, contactFunction)                                                           \
+	bool Functor::go(                                                                                                                              \
+	        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force, \
+	        const shared_ptr<Interaction>& c)                                                                                                      \
+	{                                                                                                                                              \
+		return contactFunction(                                                                                                                    \
+		        *this, static_cast<const BoundaryShape&>(*shape1), particleOf(static_cast<const ParticleShape&>(*shape2)), s1, s2, shift2, force, c); \
+	}
 
-bool Ig2_Box_Superellipsoid_SuperellipsoidGeom::go(
-        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
-        const shared_ptr<Interaction>& c)
-{
-	const Box& box     = static_cast<const Box&>(*shape1);
-	const auto contact = sqmath::superellipsoidBox(paramsOf(shape2), poseOf(s2, shift2), toMath(s1.pos), toMath(s1.ori), toMath(box.extents));
-	return storeBoundaryContact(*this, contact, shape2, s1, s2, force, c);
-}
+SUPERELLIPSOID_BOUNDARY_GO(Ig2_Wall_Superellipsoid_SuperellipsoidGeom, Wall, Superellipsoid, wallContact)
+SUPERELLIPSOID_BOUNDARY_GO(Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Facet, Superellipsoid, facetContact)
+SUPERELLIPSOID_BOUNDARY_GO(Ig2_Box_Superellipsoid_SuperellipsoidGeom, Box, Superellipsoid, boxContact)
+SUPERELLIPSOID_BOUNDARY_GO(Ig2_Wall_Sphere_SuperellipsoidGeom, Wall, Sphere, wallContact)
+SUPERELLIPSOID_BOUNDARY_GO(Ig2_Facet_Sphere_SuperellipsoidGeom, Facet, Sphere, facetContact)
+SUPERELLIPSOID_BOUNDARY_GO(Ig2_Box_Sphere_SuperellipsoidGeom, Box, Sphere, boxContact)
+#undef SUPERELLIPSOID_BOUNDARY_GO
 
 } // namespace yade

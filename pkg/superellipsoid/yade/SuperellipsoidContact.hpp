@@ -186,6 +186,63 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Box_Superellipsoid_SuperellipsoidGeom);
 
+// Spheres (free, or members of multi-sphere clumps) against spheres and boundaries, with the same geometry type, so that
+// one Ip2 and one law give both particle models the same physics (damping from the clump's mass, Hertz radii, rolling).
+class Ig2_Sphere_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+public:
+	SUPERELLIPSOID_IG2_GO
+	// clang-format off
+	YADE_CLASS_BASE_DOC(Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+		"Contact of two :yref:`Sphere` bodies (free or clump members) as a :yref:`SuperellipsoidGeom`, analytic: normal along "
+		"the centre line, overlap r1 + r2 - d, contact point midway between the two deepest points, Hertz radius r1 r2 / (r1 + r2). "
+		"With it, :yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin` treats multi-sphere clumps and super-ellipsoids alike.");
+	// clang-format on
+	FUNCTOR2D(Sphere, Sphere);
+	DEFINE_FUNCTOR_ORDER_2D(Sphere, Sphere);
+};
+REGISTER_SERIALIZABLE(Ig2_Sphere_Sphere_SuperellipsoidGeom);
+
+class Ig2_Wall_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+public:
+	SUPERELLIPSOID_IG2_GO
+	// clang-format off
+	YADE_CLASS_BASE_DOC(Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+		"Contact of a :yref:`Wall` (body 1) with a :yref:`Sphere` (body 2) as a :yref:`SuperellipsoidGeom`, as "
+		":yref:`Ig2_Wall_Superellipsoid_SuperellipsoidGeom` does for super-ellipsoids; Hertz radius = sphere radius.");
+	// clang-format on
+	FUNCTOR2D(Wall, Sphere);
+	DEFINE_FUNCTOR_ORDER_2D(Wall, Sphere);
+};
+REGISTER_SERIALIZABLE(Ig2_Wall_Sphere_SuperellipsoidGeom);
+
+class Ig2_Facet_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+public:
+	SUPERELLIPSOID_IG2_GO
+	// clang-format off
+	YADE_CLASS_BASE_DOC(Ig2_Facet_Sphere_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+		"Contact of a :yref:`Facet` (body 1) with a :yref:`Sphere` (body 2) as a :yref:`SuperellipsoidGeom`, as "
+		":yref:`Ig2_Facet_Superellipsoid_SuperellipsoidGeom` does (one contact across edges shared by coplanar facets); "
+		"Hertz radius = sphere radius on faces, edges and vertices alike.");
+	// clang-format on
+	FUNCTOR2D(Facet, Sphere);
+	DEFINE_FUNCTOR_ORDER_2D(Facet, Sphere);
+};
+REGISTER_SERIALIZABLE(Ig2_Facet_Sphere_SuperellipsoidGeom);
+
+class Ig2_Box_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+public:
+	SUPERELLIPSOID_IG2_GO
+	// clang-format off
+	YADE_CLASS_BASE_DOC(Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+		"Contact of a :yref:`Box` (body 1) with a :yref:`Sphere` (body 2) as a :yref:`SuperellipsoidGeom`, as "
+		":yref:`Ig2_Box_Superellipsoid_SuperellipsoidGeom` does; Hertz radius = sphere radius, as against a :yref:`Wall` "
+		"(YADE's Ig2_Box_Sphere_ScGeom halves it).");
+	// clang-format on
+	FUNCTOR2D(Box, Sphere);
+	DEFINE_FUNCTOR_ORDER_2D(Box, Sphere);
+};
+REGISTER_SERIALIZABLE(Ig2_Box_Sphere_SuperellipsoidGeom);
+
 #undef SUPERELLIPSOID_IG2_GO
 
 } // namespace yade

@@ -1,12 +1,13 @@
 #include "Conversions.hpp"
 #include "SuperellipsoidLaw.hpp"
+#include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
 #include <superellipsoid/math/ContactLaw.hpp>
 #include <stdexcept>
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin));
+YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ClumpContactGroups));
 
 namespace {
 	void requireRestitution(Real e, const char* name)
@@ -45,6 +46,7 @@ namespace {
 
 	// Mass of the body that moves: a clump member's clump carries the mass.
 	const Body& massCarrier(const shared_ptr<Body>& b, Scene* scene) { return b->isClumpMember() ? *Body::byId(b->clumpId, scene) : *b; }
+
 }
 
 void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& interaction)
@@ -108,6 +110,9 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 	const Body& carrier1 = massCarrier(b1, scene);
 	const Body& carrier2 = massCarrier(b2, scene);
 	k.effectiveMass           = effectiveMass(carrier1, carrier2);
+	// The other contacts between the same two bodies at the previous step (this one's kn is 0 when it is new).
+	if (contactGroups && contactGroups->iter == scene->iter && (b1->isClumpMember() || b2->isClumpMember()))
+		k.parallelStiffness = std::max(Real(0), contactGroups->of(carrier1.id, carrier2.id) - phys.kn);
 	k.rollingInertia          = phys.rollingFriction > 0 ? rollingInertia(carrier1, carrier2, geom) : 0;
 	k.relativeVelocity        = toMath(geom.relativeVelocity);
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
@@ -131,6 +136,22 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 	scene->forces.addForce(b1->id, -force);
 	scene->forces.addTorque(b1->id, -geom.branch1.cross(force) - moment);
 	return true;
+}
+
+void ClumpContactGroups::action()
+{
+	auto groups = boost::make_shared<ContactGroups>(scene->iter);
+	for (const auto& I : *scene->interactions) {
+		if (!I->isReal()) continue;
+		const shared_ptr<Body>& b1 = Body::byId(I->getId1(), scene);
+		const shared_ptr<Body>& b2 = Body::byId(I->getId2(), scene);
+		if (!b1->isClumpMember() && !b2->isClumpMember()) continue;
+		if (const auto* phys = dynamic_cast<const SuperellipsoidPhys*>(I->phys.get())) groups->add(massCarrier(b1, scene).id, massCarrier(b2, scene).id, phys->kn);
+	}
+	for (const auto& engine : scene->engines)
+		if (const auto* loop = dynamic_cast<const InteractionLoop*>(engine.get()))
+			for (const auto& law : loop->lawDispatcher->functors)
+				if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get())) ours->contactGroups = groups;
 }
 
 } // namespace yade

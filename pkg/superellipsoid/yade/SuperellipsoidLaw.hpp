@@ -4,7 +4,9 @@
 #pragma once
 #include "SuperellipsoidContact.hpp"
 #include <pkg/common/ElastMat.hpp>
+#include <core/GlobalEngine.hpp>
 #include <pkg/dem/FrictPhys.hpp>
+#include <unordered_map>
 
 namespace yade {
 
@@ -59,19 +61,61 @@ public:
 };
 REGISTER_SERIALIZABLE(Ip2_FrictMat_FrictMat_SuperellipsoidPhys);
 
+// Normal stiffness [N/m] summed over the contacts between each two bodies (a clump counted as one body), at one step.
+class ContactGroups {
+public:
+	explicit ContactGroups(long iter)
+	        : iter(iter)
+	{
+	}
+	void add(Body::id_t body1, Body::id_t body2, Real kn) { stiffness[key(body1, body2)] += kn; }
+	Real of(Body::id_t body1, Body::id_t body2) const
+	{
+		const auto found = stiffness.find(key(body1, body2));
+		return found == stiffness.end() ? 0 : found->second;
+	}
+	const long iter; // the step whose contacts are summed (made before that step's interaction loop)
+
+private:
+	static uint64_t key(Body::id_t a, Body::id_t b) { return uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b)); }
+	std::unordered_map<uint64_t, Real> stiffness;
+};
+
 class Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin : public LawFunctor {
 public:
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
+	// Published by ClumpContactGroups before each interaction loop; read-only during it.
+	shared_ptr<const ContactGroups> contactGroups;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
 		"Contact law of super-ellipsoids: Hertz-Mindlin no-slip (F_n = 4/3 E* sqrt(R*) delta^1.5, k_s = 8 G* sqrt(R* delta)) or "
 		"linear spring-dashpot per :yref:`SuperellipsoidPhys.linear`, viscous damping c = 2 beta sqrt(m* k) in both directions, "
-		"Coulomb friction, optional rolling resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`. The total force acts at "
+		"Coulomb friction, optional rolling resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`. The mass m* is the reduced mass "
+		"of the two bodies, a clump member's being its clump's; when several contacts join the same two bodies (members of a clump, "
+		"see :yref:`ClumpContactGroups`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
+		"group has the requested restitution. The total force acts at "
 		":yref:`SuperellipsoidGeom.contactPoint`: each body receives branch x force as torque, the normal force included. "
 		"Contacts whose overlap vanished are removed.");
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin);
+
+// Contacts of clump members act in parallel when several of them join the same two bodies (a clump lying flat on a wall
+// touches it with several members): their dashpots must together give the requested damping ratio, not each.
+class ClumpContactGroups : public GlobalEngine {
+public:
+	void action() override;
+	// clang-format off
+	YADE_CLASS_BASE_DOC(ClumpContactGroups, GlobalEngine,
+		"Sums, before the :yref:`InteractionLoop`, the normal stiffnesses of the contacts that involve clump members per pair of "
+		"bodies (a clump counted as one body), and hands the sums to the scene's "
+		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin`, which gives each such contact's dashpot its share of "
+		"the mass, so that the group has the requested restitution (a new contact joins its group at once). "
+		"``superellipsoid.engines()`` places it after the collider. Serial and in the interactions' order, so the result "
+		"does not depend on the number of threads.");
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(ClumpContactGroups);
 
 } // namespace yade
