@@ -34,7 +34,7 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	:param int maxIterations: Newton iteration cap.
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step.
-	:return: [ForceResetter, SuperellipsoidCollider, ClumpContactGroups, InteractionLoop, NewtonIntegrator]; the loop is
+	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ClumpContactGroups, NewtonIntegrator]; the loop is
 	    labelled ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
 
 	Every contact, super-ellipsoids and spheres (free or clump members) alike, is a SuperellipsoidGeom handled by one Ip2
@@ -56,7 +56,6 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	return [
 	        ForceResetter(),
 	        SuperellipsoidCollider([Bo1_Superellipsoid_Aabb(), Bo1_Sphere_Aabb(), Bo1_Facet_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=verletDist),
-	        ClumpContactGroups(),
 	        InteractionLoop(
 	                [
 	                        Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom(label='superellipsoidIg2', **ig2Settings),
@@ -72,6 +71,7 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	                [Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=restitution, rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness)],
 	                [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
 	                label='superellipsoidLoop'),
+	        ClumpContactGroups(),
 	        NewtonIntegrator(gravity=gravity, damping=damping),
 	]
 

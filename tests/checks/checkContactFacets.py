@@ -92,7 +92,7 @@ def _seFacetsCheck():
 	                         utils.facet((Vector3(0, 0, 0), Vector3(L, L, 0), Vector3(0, L, 0)), material=mat)])
 	a, b, c = 0.02, 0.01, 0.01
 	el = O.bodies.append(superellipsoid((0.05, 0.02, c), (a, b, c), (2, 2), material=mat))
-	O.dt = criticalTimeStep(0.2)
+	O.dt = criticalTimeStep(0.05)
 	m = O.bodies[el].state.mass
 	O.run(int(0.3 / O.dt), True)  # settle below the diagonal y = x
 	st = O.bodies[el].state
@@ -125,7 +125,7 @@ def _seFacetsCheck():
 	p2 = O.bodies.append(superellipsoid((hl1[0] + hl2[0] - 0.3 * 0.01, 0.002, 0), hl2, (2.5, 4), orientation=Quaternion((0, 1, 1), 0.5), material=mat))
 	f = O.bodies.append(utils.facet((Vector3(-0.05, -0.05, -0.5), Vector3(0.05, -0.05, -0.5), Vector3(0, 0.05, -0.5)), material=mat))
 	p3 = O.bodies.append(superellipsoid((0, 0, -0.5 + 0.7 * 0.01), (0.015, 0.015, 0.01), (4, 4), orientation=Quaternion((1, 0, 0), 0.2), material=mat))
-	O.dt = criticalTimeStep(0.2)
+	O.dt = criticalTimeStep(0.05)
 	O.step()
 	I, J = real(p1, p2), real(f, p3)
 	check(I is not None and J is not None, "deep overlaps not detected")
@@ -146,7 +146,7 @@ def _seFacetsCheck():
 	hl = (0.02, 0.015, 0.01)
 	lower = O.bodies.append(superellipsoid((0, 0, hl[2]), hl, (8, 8), material=mat))
 	upper = O.bodies.append(superellipsoid((0.002, 0.001, 3 * hl[2] + 0.0005), hl, (8, 8), orientation=Quaternion((1, 0.3, 0), math.radians(1)), material=mat))
-	O.dt = criticalTimeStep(0.2)
+	O.dt = criticalTimeStep(0.05)
 	ok = True
 	for n in range(int(0.6 / O.dt)):
 		O.step()
@@ -178,7 +178,7 @@ def _seFacetsCheck():
 	box = O.bodies.append(utils.box((0, 0, -0.01), (0.1, 0.1, 0.01), fixed=True, material=mat))
 	el = O.bodies.append(superellipsoid((0, 0, 0.0101), (0.02, 0.015, 0.01), (2, 2), material=mat))
 	sp = O.bodies.append(utils.sphere((0.0005, 0.0003, 0.0252), 0.005, material=mat))
-	O.dt = criticalTimeStep(0.2)
+	O.dt = criticalTimeStep(0.05)
 	O.run(int(1.5 / O.dt), True)
 	me, ms = O.bodies[el].state.mass, O.bodies[sp].state.mass
 	Ib, Is = real(box, el), real(el, sp) or real(sp, el)

@@ -34,7 +34,7 @@ def _seRestCheck():
 		else:  # the bottom face (z = 0) of a facet box: two triangles sharing a diagonal
 			O.bodies.append(geom.facetBox((0, 0, 0.05), (0.1, 0.1, 0.05), wallMask=16, material=mat))
 		b = O.bodies.append(superellipsoid((0.05, 0.003, 0.05), hl, si, orientation=Quaternion(Vector3(1, 0.5, 0.2).normalized(), 0.6), material=mat))
-		O.dt = criticalTimeStep(0.2)
+		O.dt = criticalTimeStep(0.05)
 		O.run(int(duration / O.dt), True)
 		s = O.bodies[b].state
 		R = np.array(s.ori.toRotationMatrix())

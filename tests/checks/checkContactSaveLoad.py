@@ -33,7 +33,7 @@ def _seContactSaveLoadCheck():
 				si = (rng.choice((2, 3, 5, 8)), rng.choice((2, 2.5, 4)))
 				ori = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 3))
 				O.bodies.append(superellipsoid(pos, hl, si, orientation=ori, material=mat))
-		O.dt = criticalTimeStep(0.2)
+		O.dt = criticalTimeStep(0.05)
 
 	def snapshot():
 		return [tuple(tuple(v) for v in (b.state.pos, b.state.vel, b.state.angVel, b.state.angMom)) + (tuple(b.state.ori[i] for i in range(4)),) for b in O.bodies]

@@ -2,8 +2,8 @@
 # Check the super-ellipsoid contact in the sphere limit (a = b = c = R, s1 = s2 = 2) against YADE's own spheres and
 # against Hertz's closed form:
 # (a) head-on collision with damping (restitution 0.7): a pair of super-ellipsoid spheres and a pair of YADE Sphere
-#     bodies of the same material, same velocities, far apart in the same scene and the same engines() (YADE's
-#     Ig2_Sphere_Sphere_ScGeom + Law2_ScGeom_MindlinPhys_Mindlin for the spheres): the force-overlap curve sampled at
+#     bodies of the same material, same velocities, far apart in the same scene and the same engines() but YADE's own
+#     Ig2_Sphere_Sphere_ScGeom + Law2_ScGeom_MindlinPhys_Mindlin for the spheres (testing.withYadeSpheres): the force-overlap curve sampled at
 #     every step, the contact duration and the rebound velocity agree (1 %), and e_measured ~ restitution;
 # (b) oblique collision with Coulomb friction and initial spin: rebound velocity and spin agree with the spheres (1 %);
 #     a slower elastic head-on collision of spinning spheres slides throughout, so J_t = mu J_n: tangential rebound velocity
@@ -15,7 +15,7 @@
 #     sphere against the same wall with hertzian=True (as in engines()) is compared too.
 O.reset()
 
-from superellipsoid.testing import check
+from superellipsoid.testing import check, withYadeSpheres
 
 
 def _seSphereLimitCheck():
@@ -36,11 +36,11 @@ def _seSphereLimitCheck():
 		I = O.interactions[i, j]
 		return I if I.isReal else None
 
-	def collide(restitution, frictionAngle, vn, vt, spin, steps, safety=0.02):
+	def collide(restitution, frictionAngle, vn, vt, spin, steps, safety=0.008):
 		"""Two pairs (super-ellipsoids at y=0, spheres at y=1) approaching along x; returns the per-step records."""
 		O.reset()
 		mat = O.materials.append(FrictMat(young=E, poisson=nu, density=rho, frictionAngle=frictionAngle))
-		O.engines = engines(gravity=(0, 0, 0), restitution=restitution)
+		O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=restitution), restitution)
 		gap = 1.002 * R
 		ids = [O.bodies.append(superellipsoid((-gap, 0, 0), (R, R, R), (2, 2), material=mat)),
 		       O.bodies.append(superellipsoid((gap, 0, 0), (R, R, R), (2, 2), material=mat)),
@@ -115,7 +115,7 @@ def _seSphereLimitCheck():
 		check(abs(wz - wRef) < 0.03 * abs(wRef - w0), "spinning head-on, %s: spin %g, impulse balance %g" % (name, wz, wRef))
 
 	# (c) elastic head-on vs Hertz
-	ids, rec, stats = collide(1.0, 0.5, v, 0, 0, 400, safety=0.01)
+	ids, rec, stats = collide(1.0, 0.5, v, 0, 0, 400, safety=0.004)
 	mstar, Rstar, Estar, vrel = state(ids[0]).mass / 2, R / 2, E / (2 * (1 - nu * nu)), 2 * v
 	deltaMax = (15 * mstar * vrel**2 / (16 * Estar * math.sqrt(Rstar)))**0.4
 	tHertz = hertzTimeFactor * (15.0 / 16)**0.4 * (mstar**2 / (Rstar * Estar**2 * vrel))**0.2
@@ -135,14 +135,14 @@ def _seSphereLimitCheck():
 	# (d) sphere thrown at a wall, elastic, no gravity
 	O.reset()
 	mat = O.materials.append(FrictMat(young=E, poisson=nu, density=rho, frictionAngle=0.5))
-	O.engines = engines(gravity=(0, 0, 0), restitution=1.0)
+	O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=1.0), 1.0)
 	wall = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
 	se = O.bodies.append(superellipsoid((0, 0, 1.001 * R), (R, R, R), (2, 2), material=mat))
 	sp = O.bodies.append(utils.sphere((0.1, 0, 1.001 * R), R, material=mat))
 	v = 0.5
 	for i in (se, sp):
 		state(i).vel = (0, 0, -v)
-	O.dt = criticalTimeStep(0.01)
+	O.dt = criticalTimeStep(0.004)
 	rec = []
 	for n in range(500):
 		O.step()

@@ -40,7 +40,7 @@ for k in range(3):
 			b = O.bodies.append(superellipsoid((-0.036 + 0.024 * i, -0.03 + 0.03 * j, 0.012 + 0.019 * k), hl, si, orientation=ori, material=mat))
 			O.bodies[b].state.vel = (rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.5, 0))
 			n += 1
-O.dt = criticalTimeStep(0.2)
+O.dt = criticalTimeStep(0.05)
 O.run(600, True)
 out = {
 	'threads': getattr(O, 'numThreads', None),

@@ -1,16 +1,15 @@
 # -*- coding: utf-8
 # Multi-sphere ellipsoids at rest on a Wall, against the super-ellipsoid of the same ellipsoid (0.02, 0.01, 0.01).
 # All bodies are released identically (centre (0.05, 0.003, 0.05), tilted 0.6 rad about (1, 0.5, 0.2), at rest),
-# with the same material and the same engines (engines(restitution=0.3, rollingFriction=0.05): clump members use
-# YADE's Hertz-Mindlin (Ip2_FrictMat_FrictMat_MindlinPhys with the same restitution); rollingFriction only acts on
-# super-ellipsoid contacts -- tested in (c)).
+# with the same material and the same engines (engines(restitution=0.3, rollingFriction=0.05): clump members and
+# super-ellipsoids go through the same Ip2 and law, rolling resistance included -- tested in (c)).
 # (a) clumps of N = 9 and N = 5 spheres (odd N: a central member of radius c on the equator) end lying on their long
 #     side: the central member on the wall throughout the last 2 s of a 10 s run, the long axis (from the member
 #     centres) within the geometric tilt bound theta* (the tilt at which the next member reaches the wall while the
 #     central one touches it). A chain of spheres lying on its central sphere is in *neutral* equilibrium for tilts
 #     below theta*: it rocks end to end, rolling on that sphere, and only the impacts of the neighbouring members
-#     dissipate that motion, so it slows down roughly as 1/t and does not stop in a short run (checked: the kinetic
-#     energy decays; the residual motion is printed; vertically at rest between the impacts). Centre height
+#     dissipate that motion, with the rolling resistance of its central contact it stops (checked: the kinetic
+#     energy decays or is nil; the residual motion is printed; vertically at rest between the impacts). Centre height
 #     c - delta_sphere whenever the central member is the only contact, delta_sphere = (3 m g / (4 E* sqrt(c)))^(2/3)
 #     the Hertz overlap of one sphere of radius c carrying the weight (YADE's Ig2_Wall_Sphere_ScGeom(hertzian=True)
 #     gives the wall an infinite radius), within [c - delta_sphere, c] always, and within delta_sphere +
@@ -19,7 +18,8 @@
 #     rest heights that agree within the clump's Hausdorff deviation x c plus both static overlaps, and more sharply
 #     differ by delta_sphere - delta_se (delta_se with R* = sqrt(a^2/c b^2/c)), since the central member reaches the
 #     ellipsoid's equator exactly; both long axes horizontal (orientations printed);
-# (c) rollingFriction does not act on clumps: the N = 9 drop with rollingFriction 0 gives the same state after 2 s.
+# (c) rollingFriction acts on clumps as on super-ellipsoids: the N = 9 drop with rollingFriction 0 is still moving
+#     after 2 s (rocking on its central sphere) where the one with 0.05 is not.
 #   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkMultisphereRest.py
 O.reset()
 
@@ -62,7 +62,7 @@ def _msRestCheck():
 	# (b) reference: the super-ellipsoid
 	mat = scene(0.05)
 	se = O.bodies.append(superellipsoid(start, hl, orientation=tilted, material=mat))
-	O.dt = criticalTimeStep(0.2)
+	O.dt = criticalTimeStep(0.05)
 	O.run(int(1.5 / O.dt), True)
 	s = O.bodies[se].state
 	seAxis = np.array(s.ori * Vector3(1, 0, 0))
@@ -79,7 +79,7 @@ def _msRestCheck():
 	for N in (9, 5):
 		mat = scene(0.05)
 		clump = multisphere(start, hl, N, orientation=tilted, material=mat)
-		O.dt = criticalTimeStep(0.2)
+		O.dt = criticalTimeStep(0.05)
 		s = O.bodies[clump].state
 		members = sorted(O.bodies[clump].shape.members.keys())
 		radii = np.array([O.bodies[i].shape.radius for i in members])
@@ -122,7 +122,7 @@ def _msRestCheck():
 		where = "clump N = %d" % N
 		print("checkMultisphereRest: %s (volume error %.1f %%, Hausdorff %.3f c, clump-to-ellipsoid %.3f c): over t = %g..%g s z in [%.7f, %.7f], "
 		      "single contact (central member) in %d of %d samples at z = %.7f (c - delta_sphere = %.7f, delta_sphere = %.3g), other members touching %s; "
-		      "long axis |z-component| <= %.4f (geometric bound %.4f); still rocking on its central sphere: |v| = %.2g m/s, |w| = %.2g rad/s, "
+		      "long axis |z-component| <= %.4f (geometric bound %.4f); residual motion: |v| = %.2g m/s, |w| = %.2g rad/s, "
 		      "Ek %.3g J at %g s -> %.3g J at %g s; |v_z|: median %.2g, max %.2g m/s (impacts of the neighbours)" %
 		      (where, 100 * shapeError['volumeError'], shapeError['hausdorff'], shapeError['clumpToEllipsoid'], duration - window, duration, zs.min(), zs.max(),
 		       len(single), len(samples), single.mean() if len(single) else float('nan'), c - deltaSphere, deltaSphere, others, tilts.max(), tiltBound,
@@ -136,7 +136,8 @@ def _msRestCheck():
 		check(np.abs(single - (c - deltaSphere)).max() < 0.02 * deltaSphere,
 		      "%s: centre height on the central member alone %.8g..%.8g, c - delta_sphere = %.8g" % (where, single.min(), single.max(), c - deltaSphere))
 		check(np.median([x[3] for x in samples]) < 1e-8, "%s: not at rest vertically, median |v_z| %g m/s" % (where, np.median([x[3] for x in samples])))
-		check(energyEnd < 0.5 * energyHalf, "%s: the rocking does not decay: Ek %g J at %g s, %g J at %g s" % (where, energyHalf, duration / 2, energyEnd, duration))
+		atRest = energyEnd < 1e-12 * mass * g * c
+		check(atRest or energyEnd < 0.5 * energyHalf, "%s: the rocking does not decay: Ek %g J at %g s, %g J at %g s" % (where, energyHalf, duration / 2, energyEnd, duration))
 
 		# (b) against the super-ellipsoid
 		tolerance = shapeError['hausdorff'] * c + deltaSe + deltaSphere
@@ -150,15 +151,16 @@ def _msRestCheck():
 		check(abs((seZ - single.mean()) - predicted) < 0.05 * (deltaSe + deltaSphere),
 		      "%s: height difference to the super-ellipsoid %.4g, Hertz prediction %.4g" % (where, seZ - single.mean(), predicted))
 
-	# (c) rollingFriction only acts on super-ellipsoid contacts
+	# (c) rollingFriction acts on clump contacts too
 	mat = scene(0.0)
 	clump = multisphere(start, hl, 9, orientation=tilted, material=mat)
-	O.dt = criticalTimeStep(0.2)
+	O.dt = criticalTimeStep(0.05)
 	runFor(2.0)
 	s = O.bodies[clump].state
 	gaps = ((s.pos - state2s[0]).norm() / c, (s.vel - state2s[1]).norm(), rotationAngle(s.ori.conjugate() * state2s[2]), (s.angVel - state2s[3]).norm())
-	print("checkMultisphereRest: clump N = 9 after 2 s with rollingFriction 0 vs 0.05: |dx|/c = %.2g, |dv| = %.2g, rotation %.2g rad, |dw| = %.2g" % gaps)
-	check(max(gaps) < 1e-9, "rollingFriction changes the clump's motion: |dx|/c, |dv|, rotation, |dw| = %s" % (gaps,))
+	print("checkMultisphereRest: clump N = 9 after 2 s with rollingFriction 0 vs 0.05: |dx|/c = %.2g, |dv| = %.2g, rotation %.2g rad, |dw| = %.2g; "
+	      "|w| %.3g rad/s without, %.3g with" % (gaps + (s.angVel.norm(), state2s[3].norm())))
+	check(s.angVel.norm() > 100 * state2s[3].norm(), "rollingFriction does not act on the clump: |w| after 2 s %g without it, %g with it" % (s.angVel.norm(), state2s[3].norm()))
 
 
 try:

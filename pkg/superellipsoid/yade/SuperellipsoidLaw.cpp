@@ -140,7 +140,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 
 void ClumpContactGroups::action()
 {
-	auto groups = boost::make_shared<ContactGroups>(scene->iter);
+	auto groups = boost::make_shared<ContactGroups>(scene->iter + 1);
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;
 		const shared_ptr<Body>& b1 = Body::byId(I->getId1(), scene);

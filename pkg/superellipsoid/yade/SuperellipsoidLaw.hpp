@@ -74,7 +74,7 @@ public:
 		const auto found = stiffness.find(key(body1, body2));
 		return found == stiffness.end() ? 0 : found->second;
 	}
-	const long iter; // the step whose contacts are summed (made before that step's interaction loop)
+	const long iter; // the step whose interaction loop uses the sums (they are made after the previous step's loop)
 
 private:
 	static uint64_t key(Body::id_t a, Body::id_t b) { return uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b)); }
@@ -84,7 +84,7 @@ private:
 class Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin : public LawFunctor {
 public:
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
-	// Published by ClumpContactGroups before each interaction loop; read-only during it.
+	// Published by ClumpContactGroups after each interaction loop, for the next; read-only during the loop.
 	shared_ptr<const ContactGroups> contactGroups;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
@@ -108,11 +108,11 @@ public:
 	void action() override;
 	// clang-format off
 	YADE_CLASS_BASE_DOC(ClumpContactGroups, GlobalEngine,
-		"Sums, before the :yref:`InteractionLoop`, the normal stiffnesses of the contacts that involve clump members per pair of "
-		"bodies (a clump counted as one body), and hands the sums to the scene's "
+		"Sums, after the :yref:`InteractionLoop`, the normal stiffnesses of the contacts that involve clump members per pair of "
+		"bodies (a clump counted as one body), and hands the sums for the next step to the scene's "
 		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin`, which gives each such contact's dashpot its share of "
 		"the mass, so that the group has the requested restitution (a new contact joins its group at once). "
-		"``superellipsoid.engines()`` places it after the collider. Serial and in the interactions' order, so the result "
+		"``superellipsoid.engines()`` places it after the interaction loop. Serial and in the interactions' order, so the result "
 		"does not depend on the number of threads.");
 	// clang-format on
 };
