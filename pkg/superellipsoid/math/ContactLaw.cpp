@@ -16,11 +16,27 @@ double hertzDampingRatio(double e)
 	return std::sqrt(1.0 / (1.0 - (1 + e) * (1 + e) * std::exp(alpha)) - 1.0);
 }
 
+namespace {
+	// Restitution of the linear spring-dashpot with damping ratio zeta when the contact ends where the force vanishes
+	// (no attraction), before the overlap does (Schwager & Poeschel 2008): e = exp(-zeta (pi - 2 asin zeta) / sqrt(1 -
+	// zeta^2)), continued analytically to the overdamped case, e = exp(-2 zeta acosh(zeta) / sqrt(zeta^2 - 1)).
+	double linearRestitution(double zeta)
+	{
+		if (zeta < 1) return std::exp(-zeta * (M_PI - 2 * std::asin(zeta)) / std::sqrt(1 - zeta * zeta));
+		if (zeta == 1) return std::exp(-2.0);
+		return std::exp(-2 * zeta * std::acosh(zeta) / std::sqrt(zeta * zeta - 1));
+	}
+}
+
 double linearDampingRatio(double e)
 {
 	if (e >= 1) return 0;
-	const double logE = std::log(e);
-	return -logE / std::sqrt(logE * logE + M_PI * M_PI);
+	double lo = 0, hi = 1;
+	while (linearRestitution(hi) > e) // e(zeta) decreases monotonically, to 0 as zeta grows
+		hi *= 2;
+	for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i)
+		(linearRestitution(0.5 * (lo + hi)) > e ? lo : hi) = 0.5 * (lo + hi);
+	return 0.5 * (lo + hi);
 }
 
 double effectiveYoung(double E1, double nu1, double E2, double nu2) { return 1.0 / ((1 - nu1 * nu1) / E1 + (1 - nu2 * nu2) / E2); }
@@ -41,8 +57,9 @@ namespace {
 	Stiffness elasticStiffness(const ContactParameters& p, const ContactKinematics& k)
 	{
 		if (p.model == NormalModel::linear) return { p.normalStiffness * k.depth, p.normalStiffness, p.shearStiffness };
-		const double contactRadius = std::sqrt(k.hertzRadius * k.depth); // Hertz contact radius a = sqrt(R* delta)
-		return { 4.0 / 3.0 * p.effectiveYoung * contactRadius * k.depth, 2 * p.effectiveYoung * contactRadius, 8 * p.effectiveShear * contactRadius };
+		// Hertz: F = 4/3 E* sqrt(R*) delta^1.5 (elliptical contacts through R*), kn = dF/ddelta; Mindlin: ks = 8 G* sqrt(a b)
+		const double forceScale = std::sqrt(k.hertzRadius * k.depth);
+		return { 4.0 / 3.0 * p.effectiveYoung * forceScale * k.depth, 2 * p.effectiveYoung * forceScale, 8 * p.effectiveShear * std::sqrt(k.contactRadius * k.depth) };
 	}
 
 	// Elastic-plastic spring-dashpot rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at

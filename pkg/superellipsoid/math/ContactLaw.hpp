@@ -12,7 +12,9 @@ using Vec3 = Eigen::Vector3d;
 // Damping ratio of a viscous dashpot c = 2 beta sqrt(m k) that gives the coefficient of restitution e, for a Hertzian
 // (k ~ sqrt(delta)) contact: the fit of Thornton, Cummins & Cleary (2013), eqs. (B6)-(B7). e = 1 gives 0; e must be in (0, 1].
 double hertzDampingRatio(double restitution);
-// Same for a linear spring-dashpot (exact): beta = -ln e / sqrt(ln^2 e + pi^2).
+// Same for a linear spring-dashpot whose contact ends when its force vanishes (no attraction), exact (Schwager &
+// Poeschel 2008); the textbook beta = -ln e / sqrt(ln^2 e + pi^2) assumes a tensile dashpot force at the end of the
+// contact and gives e = 0.55 for 0.5 here.
 double linearDampingRatio(double restitution);
 
 // Effective moduli of two elastic bodies (Young's moduli E [Pa], Poisson's ratios nu).
@@ -37,7 +39,8 @@ struct ContactParameters {
 struct ContactKinematics {
 	double depth { 0 };                 // overlap [m], > 0
 	Vec3   normal { 0, 0, 1 };          // unit, body 1 -> body 2
-	double hertzRadius { 0 };           // equivalent radius R* [m]
+	double hertzRadius { 0 };           // equivalent radius R* [m]: normal force 4/3 E* sqrt(R*) depth^1.5, rolling radius
+	double contactRadius { 0 };         // contact ellipse's semi-axes a b = contactRadius depth [m]: shear stiffness 8 G* sqrt(a b)
 	double effectiveMass { 0 };         // m* [kg]
 	Vec3   relativeVelocity { 0, 0, 0 }; // at the contact point, body 2 - body 1 [m/s]
 	Vec3   relativeAngularVelocity { 0, 0, 0 }; // body 2 - body 1 [rad/s]
