@@ -125,7 +125,7 @@ def tiltedOrientation(rng, maxTilt):
 
 def settleBed(kind, count, options, half):
 	"""Settle a bed in the current scene; return (poses [(centre, orientation)], footprint)."""
-	scenario.seedGenerators(options.seed)
+	rng = scenario.seedGenerators(options.seed)
 	mat = material()
 	if kind == 'sph':
 		radius = options.diameter / 2
@@ -153,7 +153,7 @@ def settleBed(kind, count, options, half):
 
 def buildFlow(model, poses, width, options, half):
 	"""Build the model's scene from the settled poses (at rest) with tilted gravity; return the particle count."""
-	scenario.seedGenerators(options.seed)
+	rng = scenario.seedGenerators(options.seed)
 	mat = material()
 	addWalls(mat, width)
 	radius = options.diameter / 2

@@ -1,0 +1,54 @@
+# -*- coding: utf-8
+# Every tool script in scripts/ runs on a tiny size and writes what it promises, so that a clean-up that breaks one
+# fails the tests (the scenario scripts packing.py, drum.py and hopper.py run in checkScenario*): the benchmarks
+# (benchmark.py: JSON with the models' figures; bench_contacts.py: JSON with per-contact costs), compare.py on two
+# packing results (table and CSV), multisphere_table.py (the shape-error table). Each runs in its own process.
+#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkScriptsRun.py
+import glob
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+from superellipsoid.testing import check, runScenarioJobs, scenarioScript
+
+
+def _run(command, folder, name):
+	"""Run a command in `folder`; its output goes to name.log; raises YadeCheckError when it fails."""
+	with open(os.path.join(folder, name + '.log'), 'w') as log:
+		status = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=folder, env=dict(os.environ, OMP_NUM_THREADS='1'), timeout=300)
+	with open(os.path.join(folder, name + '.log')) as log:
+		output = log.read()
+	check(status == 0, "%s failed (exit %s):\n%s" % (name, status, output[-1500:]))
+	return output
+
+
+def _scriptsCheck():
+	folder = tempfile.mkdtemp(prefix='checkScriptsRun')
+	tiny = {
+	        'benchmark.py': ['--sizes', '60', '--models', 'se,ms3,sph', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '1'],
+	        'bench_contacts.py': ['--particles', '40', '--indices', '2', '--steps', '5', '--repeats', '1', '--fresh-repeats', '1'],
+	}
+	for script, arguments in tiny.items():
+		name = os.path.splitext(script)[0]
+		_run(['yade', '-n', '-x', scenarioScript(script)] + arguments + ['--out', name], folder, name)
+		written = glob.glob(os.path.join(folder, name, '*.json'))
+		check(written, "%s wrote no JSON into %s" % (script, os.path.join(folder, name)))
+		with open(written[0]) as handle:
+			figures = json.load(handle)
+		print("checkScriptsRun: %s wrote %s (%d top-level entries)" % (script, os.path.basename(written[0]), len(figures)))
+		check(len(figures) > 0, "%s wrote an empty JSON" % script)
+
+	packing = ['--particles', '30', '--max-time', '0.3', '--width', '4']
+	runScenarioJobs(scenarioScript('packing.py'), {'se': (packing + ['--out', 'se'], {}), 'ms3': (packing + ['--model', 'ms', '--spheres', '3', '--out', 'ms3'], {})}, folder)
+	_run([sys.executable, scenarioScript('compare.py'), 'se', 'ms3', '--out', 'compare'], folder, 'compare')
+	for output in ('comparison.md', 'comparison.csv'):
+		path = os.path.join(folder, 'compare', output)
+		check(os.path.isfile(path) and os.path.getsize(path) > 0, "compare.py did not write %s" % path)
+	table = _run([sys.executable, scenarioScript('multisphere_table.py')], folder, 'multisphere_table')
+	check(table.count('|') > 20, "multisphere_table.py printed no table:\n%s" % table)
+	print("checkScriptsRun: compare.py and multisphere_table.py ran")
+
+
+_scriptsCheck()
