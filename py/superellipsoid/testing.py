@@ -95,3 +95,30 @@ def withYadeSpheres(engineList, restitution):
 	reference = InteractionLoop(ours + [Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True)], [phys],
 	                            list(loop.lawDispatcher.functors) + [Law2_ScGeom_MindlinPhys_Mindlin()], label=loop.label)
 	return [reference if e is loop else e for e in engineList]
+
+
+def hertzEllipticalRadius(k1, k2):
+	"""Force radius R [m] of Hertz's elliptical contact (F = 4/3 E* sqrt(R) depth^1.5) for principal relative
+	curvatures k1, k2 [1/m], evaluated independently of the plugin: complete elliptic integrals by the midpoint rule,
+	eccentricity by bisection on Johnson's B/A = (E/(1-e^2) - K)/(K - E), then F = (2 pi/3) E* depth a / K(e) with
+	a^2 = depth (K - E)/(K e^2 A) (Johnson 1985, 4.2). Relative accuracy ~1e-8."""
+	import math
+	import numpy as np
+	A, B = sorted((0.5 * k1, 0.5 * k2))
+	if B / A < 1 + 1e-9:
+		return 1 / (2 * A)
+	theta = (np.arange(200000) + 0.5) * (0.5 * math.pi / 200000)
+
+	def integrals(e2):
+		root = np.sqrt(1 - e2 * np.sin(theta)**2)
+		return float(np.sum(1 / root)) * (0.5 * math.pi / 200000), float(np.sum(root)) * (0.5 * math.pi / 200000)
+
+	lo, hi = 0.0, 1.0  # e^2
+	for _ in range(60):
+		e2 = 0.5 * (lo + hi)
+		K, E = integrals(e2)
+		(lo, hi) = (e2, hi) if (E / (1 - e2) - K) / (K - E) < B / A else (lo, e2)
+	K, E = integrals(0.5 * (lo + hi))
+	e2 = 0.5 * (lo + hi)
+	a = math.sqrt((K - E) / (K * e2 * A))  # per sqrt(depth)
+	return (2 * math.pi / 3 * a / K / (4.0 / 3.0))**2

@@ -2,10 +2,13 @@
 # Check that dropped particles come to rest in the right static configuration:
 # (a) an elongated ellipsoid (0.02, 0.01, 0.01) dropped tilted onto a Wall lies on its long side: long axis
 #     horizontal, centre height = c - delta with the Hertz static overlap delta = (3 m g / (4 E* sqrt(R*)))^(2/3)
-#     and R* = sqrt(rho_x rho_y) = sqrt(a^2/c * b^2/c) (principal radii of curvature at the bottom point), normal force
-#     = m g. Rolling resistance (engines(rollingFriction=0.05)) is needed: a smooth spheroid lying on its side rolls
-#     and rocks like a cylinder and nothing in a point contact dissipates that (without it, after 1.5 s it still
-#     rocks: printed for information);
+#     and R* Hertz's elliptical radius for the principal curvatures c/a^2, c/b^2 at the bottom point (evaluated
+#     independently: testing.hertzEllipticalRadius), normal force = m g. Rolling resistance (engines(rollingFriction=
+#     0.05)) is needed: a smooth spheroid lying on its side rolls and rocks like a cylinder and nothing in a point
+#     contact dissipates that (without it, after 1.5 s it still rocks: printed for information). With it any tilt
+#     whose gravity moment m g (a^2/c - c) theta stays below the plastic limit mu_r R* m g is a rest position, so the
+#     long axis is horizontal within theta* = mu_r R* / (a^2/c - c) (0.036 rad here), and the centre height is that of
+#     the tilted ellipsoid's lowest point minus delta;
 # (b) the same ellipsoid on a facet floor (yade.geom.facetBox bottom, dropped away from its diagonal), same answer;
 # (c) a block-like particle (s1 = s2 = 8, half-lengths (0.02, 0.015, 0.01)) dropped tilted onto the facet floor and onto
 #     a Wall ends flat: its smallest axis vertical (tilt < 1e-4 rad), centre height = c - overlap, no bounce, normal
@@ -14,7 +17,7 @@
 # no Newton failures in any functor.
 O.reset()
 
-from superellipsoid.testing import check
+from superellipsoid.testing import check, hertzEllipticalRadius
 
 
 def _seRestCheck():
@@ -49,20 +52,21 @@ def _seRestCheck():
 	print("checkContactRest: ellipsoid on a Wall without rolling resistance, after 1.5 s: z = %.5f, |v| = %.3g m/s, |w| = %.3g rad/s "
 	      "(rolls/rocks on: no rolling dissipation in a point contact)" % (s.pos[2], s.vel.norm(), s.angVel.norm()))
 	Estar = E / (2 * (1 - nu * nu))
-	Rstar = math.sqrt((a * a / c) * (b * b / c))
+	Rstar = hertzEllipticalRadius(c / (a * a), c / (b * b))
+	tiltBound = 0.05 * Rstar / (a * a / c - c)
 	for floor in ('wall', 'facets'):
 		s, R, real, force, failures = drop((a, b, c), (2, 2), floor, 0.05)
 		m = s.mass
 		delta = (3 * m * g / (4 * Estar * math.sqrt(Rstar)))**(2.0 / 3)
-		zRef = c - delta
 		longAxisTilt = abs(R[2, 0])  # z component of the local x (long) axis
+		zRef = math.sqrt(c * c * (1 - longAxisTilt**2) + a * a * longAxisTilt**2) - delta  # lowest point of the tilted ellipsoid
 		hertzRadii = [I.geom.hertzRadius for I in real]
-		print("checkContactRest: ellipsoid on %s, rollingFriction 0.05: z = %.7f (c - delta_Hertz = %.7f, delta = %.3g), long axis z-component %.2g, "
+		print("checkContactRest: ellipsoid on %s, rollingFriction 0.05: z = %.7f (lowest point - delta_Hertz = %.7f, delta = %.3g), long axis z-component %.2g, "
 		      "|v| = %.2g, |w| = %.2g, %d contact(s), R* = %s (analytic %.5f), F = %s (m g = %.5f); Newton failures %d" %
 		      (floor, s.pos[2], zRef, delta, longAxisTilt, s.vel.norm(), s.angVel.norm(), len(real), ["%.5f" % r for r in hertzRadii], Rstar, force, m * g, failures))
 		where = "ellipsoid on %s" % floor
 		check(len(real) >= 1, "%s: not in contact" % where)
-		check(longAxisTilt < 0.01, "%s: not lying on its long side, long axis z-component %g" % (where, longAxisTilt))
+		check(longAxisTilt < tiltBound, "%s: not lying on its long side, long axis z-component %g (bound %g)" % (where, longAxisTilt, tiltBound))
 		check(abs(s.pos[2] - zRef) < 0.05 * delta, "%s: centre height %.8g, c - delta = %.8g (delta %.3g)" % (where, s.pos[2], zRef, delta))
 		check(s.vel.norm() < 1e-4 and s.angVel.norm() < 1e-2, "%s: not at rest, |v| = %g, |w| = %g" % (where, s.vel.norm(), s.angVel.norm()))
 		check(abs(force[2] - m * g) < 1e-3 * m * g and math.hypot(force[0], force[1]) < 1e-3 * m * g, "%s: contact force %s, m g = %g" % (where, force, m * g))

@@ -48,7 +48,7 @@ def _seContactSaveLoadCheck():
 			out[name] = max(abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra[k], rb[k])) / scale
 		return out
 
-	K, N = 4000, 400
+	K, N = 10000, 400
 	build()
 	O.run(K, True)
 	contacts = [I for I in O.interactions if I.isReal]

@@ -16,14 +16,14 @@
 #     clumpToEllipsoid x c of c (the clump's surface deviation) at the end;
 # (b) the super-ellipsoid (at rest after 1.5 s; rolling resistance needed, see checkContactRest) and the clumps reach
 #     rest heights that agree within the clump's Hausdorff deviation x c plus both static overlaps, and more sharply
-#     differ by delta_sphere - delta_se (delta_se with R* = sqrt(a^2/c b^2/c)), since the central member reaches the
-#     ellipsoid's equator exactly; both long axes horizontal (orientations printed);
+#     differ by delta_sphere - delta_se plus the rise of the super-ellipsoid's tilt (delta_se with Hertz's elliptical
+#     R* for the curvatures c/a^2, c/b^2), since the central member reaches the ellipsoid's equator exactly; both long axes horizontal (orientations printed);
 # (c) rollingFriction acts on clumps as on super-ellipsoids: the N = 9 drop with rollingFriction 0 is still moving
 #     after 2 s (rocking on its central sphere) where the one with 0.05 is not.
 #   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkMultisphereRest.py
 O.reset()
 
-from superellipsoid.testing import check
+from superellipsoid.testing import check, hertzEllipticalRadius
 
 
 def _msRestCheck():
@@ -42,7 +42,9 @@ def _msRestCheck():
 	def hertzOverlap(R):
 		return (3 * mass * g / (4 * Estar * math.sqrt(R)))**(2.0 / 3)
 
-	deltaSphere, deltaSe = hertzOverlap(c), hertzOverlap(math.sqrt((a * a / c) * (b * b / c)))
+	seRadius = hertzEllipticalRadius(c / (a * a), c / (b * b))  # Hertz's elliptical contact at the ellipsoid's side
+	deltaSphere, deltaSe = hertzOverlap(c), hertzOverlap(seRadius)
+	tiltBound = 0.05 * seRadius / (a * a / c - c)  # rest tilts allowed by rolling resistance mu_r = 0.05 (checkContactRest)
 
 	def scene(rollingFriction):
 		O.reset()
@@ -70,8 +72,9 @@ def _msRestCheck():
 	print("checkMultisphereRest: super-ellipsoid after 1.5 s: z = %.7f (c - delta_se = %.7f), long axis %s (z-component %.2g, heading %.1f deg), |v| = %.2g, |w| = %.2g" %
 	      (seZ, c - deltaSe, np.round(seAxis, 4), abs(seAxis[2]), math.degrees(math.atan2(seAxis[1], seAxis[0])), seRest[0], seRest[1]))
 	check(seRest[0] < 1e-4 and seRest[1] < 1e-2, "super-ellipsoid not at rest after 1.5 s: |v| = %g, |w| = %g" % seRest)
-	check(abs(seAxis[2]) < 0.01, "super-ellipsoid not lying on its long side, long axis z-component %g" % seAxis[2])
-	check(abs(seZ - (c - deltaSe)) < 0.05 * deltaSe, "super-ellipsoid centre height %.8g, c - delta_se = %.8g" % (seZ, c - deltaSe))
+	check(abs(seAxis[2]) < tiltBound, "super-ellipsoid not lying on its long side, long axis z-component %g (bound %g)" % (seAxis[2], tiltBound))
+	seLowest = math.sqrt(c * c * (1 - seAxis[2]**2) + a * a * seAxis[2]**2)  # the tilted ellipsoid's lowest point
+	check(abs(seZ - (seLowest - deltaSe)) < 0.05 * deltaSe, "super-ellipsoid centre height %.8g, lowest point - delta_se = %.8g" % (seZ, seLowest - deltaSe))
 
 	# (a) the clumps
 	duration, window, every = 10.0, 2.0, 20
@@ -142,7 +145,7 @@ def _msRestCheck():
 		# (b) against the super-ellipsoid
 		tolerance = shapeError['hausdorff'] * c + deltaSe + deltaSphere
 		angle = math.degrees(math.acos(min(1.0, abs(float(np.dot(axisEnd, seAxis))))))
-		predicted = deltaSphere - deltaSe
+		predicted = seLowest - c + deltaSphere - deltaSe
 		print("checkMultisphereRest: %s vs super-ellipsoid: rest heights %.7f vs %.7f, difference %.3g (tolerance Hausdorff c + overlaps = %.3g; "
 		      "on the central member alone %.3g, Hertz prediction delta_sphere - delta_se = %.3g); clump long axis %s (heading %.1f deg), %.1f deg from the "
 		      "super-ellipsoid's (%.1f deg)" % (where, zEnd, seZ, seZ - zEnd, tolerance, seZ - single.mean(), predicted, np.round(axisEnd, 4),

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -91,6 +92,54 @@ bool centreInside(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, 
 {
 	return gauge(s1, toLocal(p1, p2.position)) < 1 || gauge(s2, toLocal(p2, p1.position)) < 1;
 }
+
+
+// Smallest psi2 over a dense sample of body 1's surface: the rays through an n x n grid on each face of its bounding
+// box, projected onto the surface. Negative when the bodies overlap (that point of body 1 is strictly inside body 2).
+// An independent check of the solver: no Newton, no support functions.
+double sampledMinPotential(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, int n)
+{
+	double best = std::numeric_limits<double>::infinity();
+	for (int axis = 0; axis < 3; ++axis)
+		for (const double side : { -1.0, 1.0 })
+			for (int i = 0; i <= n; ++i)
+				for (int j = 0; j <= n; ++j) {
+					Vec3 u;
+					u[axis]           = side;
+					u[(axis + 1) % 3] = -1 + 2.0 * i / n;
+					u[(axis + 2) % 3] = -1 + 2.0 * j / n;
+					best              = std::min(best, psiAt(s2, p2, surfaceAlong(s1, p1, u.cwiseProduct(s1.halfLengths))));
+				}
+	return best;
+}
+
+// Blocky rods (half-lengths 1, 0.2, 0.2) crossed near contact, found by a randomised search over poses near contact:
+// cold Newton starts that failed (a NaN step on a singular tangent Hessian, an ascent step, or 30 iterations on two flat
+// faces), and all overlap. In the "L" cases the two ends overlap by a corner and the centre line runs diagonally past
+// both, so the overlap along it is a gap of about one half-length.
+struct CrossedRods {
+	double s;
+	Quat   q1, q2;
+	Vec3   c2;
+};
+
+const Quat quarterTurnZ(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));
+
+const CrossedRods crossedRods[] = {
+	// "L": the ends overlap by a corner
+	{ 9.3053130585317589, Quat::Identity(), quarterTurnZ, Vec3(-1.1391178299865716, 1.1316612922320839, -0.00092802685699764416) },
+	{ 8.101712037869147, Quat::Identity(), quarterTurnZ, Vec3(1.1814365442808183, -1.0299236877583364, 0.00021091005085459403) },
+	{ 8.1238108313814514, Quat(0.36045485544954553, -0.51602409839285723, -0.59711592401583968, 0.49723636265602711),
+	  Quat(-0.096719131286619742, -0.78710885825533505, -0.057340579796807956, 0.6064792764866006),
+	  Vec3(0.51906845636153687, -1.0566506578807149, -1.0391717610947495) },
+	// "T": an end face pressed into a side face
+	{ 9.167280646546029, Quat::Identity(), quarterTurnZ, Vec3(-0.00039398343948913853, -1.1560419796529604, 0.086334783931673778) },
+	{ 9.0156739871401612, Quat(-0.34302591025826223, -0.8146778772061779, -0.21941894261826847, 0.4129025416519102),
+	  Quat(-0.53452213443753194, -0.7312168737013095, 0.42091162920899022, 0.049410239904921327),
+	  Vec3(-0.58733187151158939, 0.018340114606862724, 1.0292057448886403) },
+};
+
+ShapeParams blockyRod(double s) { return shape(1, 0.2, 0.2, s, s); }
 
 } // namespace
 
@@ -358,6 +407,114 @@ TEST(Pair, FuzzNeverProducesNaNAndMayOverlapNeverRejectsOverlap)
 	EXPECT_GT(overlapping, shallow / 10);
 }
 
+TEST(Pair, ColdStartOnCrossedBlockyRodsFindsTheDeepestPoints)
+{
+	for (const CrossedRods& k : crossedRods) {
+		const ShapeParams rod = blockyRod(k.s);
+		const Pose        p1 = pose(Vec3::Zero(), k.q1), p2 = pose(k.c2, k.q2);
+		const double      sampled1 = sampledMinPotential(rod, p1, rod, p2, 100), sampled2 = sampledMinPotential(rod, p2, rod, p1, 100);
+		ASSERT_LT(sampled1, 0) << "the case overlaps";
+		const ContactPoint c = solveNew(rod, p1, rod, p2);
+		ASSERT_TRUE(c.converged) << "s=" << k.s;
+		EXPECT_TRUE(c.overlapping);
+		EXPECT_GT(c.depth, 0);
+		// on the surfaces, and at least as deep as every sampled surface point
+		EXPECT_LT(std::abs(psiAt(rod, p1, c.point1)), 1e-9);
+		EXPECT_LT(std::abs(psiAt(rod, p2, c.point2)), 1e-9);
+		EXPECT_LE(psiAt(rod, p2, c.point1), sampled1 + 1e-9) << "s=" << k.s;
+		EXPECT_LE(psiAt(rod, p1, c.point2), sampled2 + 1e-9) << "s=" << k.s;
+		// with the normal as the hint axis (as the previous step's normal would be): the same contact
+		PairWarmStart      cold;
+		const ContactPoint hinted = superellipsoidPair(rod, p1, rod, p2, cold, {}, c.normal);
+		ASSERT_TRUE(hinted.converged);
+		EXPECT_NEAR(hinted.depth, c.depth, 1e-9);
+	}
+}
+
+TEST(Pair, ColdStartsOfCrossedBlockyRodsNearContactConverge)
+{
+	// The randomised search that found the cases above: before the retries and the singular-Hessian guard about 5 in
+	// 10^4 of these cold starts failed.
+	std::mt19937 rng(12);
+	int          failed = 0, total = 0;
+	for (int k = 0; k < 20000; ++k) {
+		const ShapeParams rod = blockyRod(uniform(rng, 6, 10));
+		const Quat        q1  = k % 2 ? randomRotation(rng) : Quat::Identity();
+		const Quat        q2  = q1 * quarterTurnZ;
+		const Vec3        u   = randomUnit(rng);
+		const Pose        p1  = pose(Vec3::Zero(), q1);
+		const Pose        p2  = pose((reach(rod, q1, u) + reach(rod, q2, u) - uniform(rng, -0.004, 0.06)) * u, q2);
+		if (centreInside(rod, p1, rod, p2)) continue;
+		++total;
+		const ContactPoint c = solveNew(rod, p1, rod, p2);
+		if (c.converged) continue;
+		++failed;
+		if (sampledMinPotential(rod, p1, rod, p2, 100) < 0) {
+			EXPECT_TRUE(separatingAxisContact(rod, p1, rod, p2).overlapping) << k;
+		}
+	}
+	RecordProperty("crossedRodsNotConverged", failed);
+	EXPECT_GT(total, 19000);
+	EXPECT_LE(failed, total / 10000);
+}
+
+TEST(Fallback, NeverReportsAGapBetweenOverlappingBodies)
+{
+	for (const CrossedRods& k : crossedRods) {
+		const ShapeParams rod = blockyRod(k.s);
+		const Pose        p1 = pose(Vec3::Zero(), k.q1), p2 = pose(k.c2, k.q2);
+		ASSERT_LT(sampledMinPotential(rod, p1, rod, p2, 100), 0) << "the case overlaps";
+		for (const Vec3& hint : { Vec3(Vec3::Zero()), Vec3(Vec3::UnitZ()) }) {
+			const ContactPoint c = separatingAxisContact(rod, p1, rod, p2, hint);
+			ASSERT_TRUE(allFinite(c));
+			EXPECT_TRUE(c.overlapping) << "s=" << k.s << " depth " << c.depth;
+			EXPECT_GT(c.depth, 0) << "s=" << k.s;
+			// in the overlap (within both bodies enlarged by 5 %), not on the centre line far from it
+			EXPECT_LT(gauge(rod, toLocal(p1, c.contactPoint)), 1.05) << "s=" << k.s;
+			EXPECT_LT(gauge(rod, toLocal(p2, c.contactPoint)), 1.05) << "s=" << k.s;
+		}
+		EXPECT_EQ(centreLineContact(rod, p1, rod, p2).depth, separatingAxisContact(rod, p1, rod, p2).depth);
+	}
+}
+
+TEST(Fallback, SeparatingAxisOverlapAgreesWithTheRealOverlap)
+{
+	// Spheres: the centre line is the separating axis, the overlap exact.
+	std::mt19937 rng(13);
+	for (const double gap : { -0.1, -1e-3, 0.05 }) {
+		const Vec3         u = randomUnit(rng), c1(0.3, -0.1, 0.2), c2 = c1 + (0.5 + 0.3 + gap) * u;
+		const ContactPoint c = separatingAxisContact(sphere(0.5), pose(c1, randomRotation(rng)), sphere(0.3), pose(c2, randomRotation(rng)));
+		EXPECT_NEAR(c.depth, -gap, 1e-12);
+		EXPECT_LT((c.normal - u).norm(), 1e-12);
+		EXPECT_EQ(c.overlapping, gap < 0);
+	}
+	// General shapes near contact: never a gap when a sampled point of one body is inside the other, a gap only when
+	// really apart (a separating axis proves it); finite and bounded by the extents.
+	int overlapping = 0, apart = 0;
+	for (int k = 0; k < 200; ++k) {
+		const ShapeParams  s1 = k % 3 ? randomShape(rng) : shape(1, 0.2, 0.2, uniform(rng, 2, 10), uniform(rng, 2, 10));
+		const ShapeParams  s2 = k % 3 ? randomShape(rng) : shape(0.2, 1, 0.2, uniform(rng, 2, 10), uniform(rng, 2, 10));
+		const Pose         p1 = pose(Vec3(0.1, 0.2, -0.3), randomRotation(rng));
+		const Pose         p2 = partnerAlong(rng, s1, p1, s2, uniform(rng, -0.1, 0.5) * s1.halfLengths.minCoeff());
+		const ContactPoint c  = separatingAxisContact(s1, p1, s2, p2, k % 2 ? randomUnit(rng) : Vec3(Vec3::Zero()));
+		ASSERT_TRUE(allFinite(c));
+		EXPECT_NEAR(c.normal.norm(), 1, 1e-12);
+		EXPECT_LE(c.depth, 2 * (s1.halfLengths.maxCoeff() + s2.halfLengths.maxCoeff()));
+		EXPECT_NEAR((c.point1 - c.point2).dot(c.normal), c.depth, 1e-12);
+		const double sampled = std::min(sampledMinPotential(s1, p1, s2, p2, 30), sampledMinPotential(s2, p2, s1, p1, 30));
+		if (sampled < 0) {
+			EXPECT_TRUE(c.overlapping) << k;
+			++overlapping;
+		}
+		if (!c.overlapping) {
+			EXPECT_GT(sampled, 0) << k;
+			++apart;
+		}
+	}
+	EXPECT_GT(overlapping, 50);
+	EXPECT_GT(apart, 10);
+}
+
 // ------------------------------------------------------------------ mayOverlap
 
 TEST(MayOverlap, RejectsFarPairsIncludingBySeparatingAxis)
@@ -504,6 +661,88 @@ TEST(Triangle, CentreOnThePlaneAndDeepOverlapsStayFinite)
 	EXPECT_NEAR(std::abs(c.normal.z()), 1, 1e-12);
 }
 
+TEST(Triangle, SplitRectangleReportsTheMergedFaceContactOnce)
+{
+	// A 2 x 1 rectangle split along its diagonal v0 v2 into two coplanar facets, placed obliquely. Tilted elongated and
+	// blocky particles cross the diagonal in steps of 1e-4 at its middle and near both ends, where the deepest point of
+	// the merged face can lie on an outer edge of one facet while the particle's deepest point towards the plane lies
+	// beyond the diagonal, over the other. At every position exactly one facet reports the contact, with the depth of
+	// the merged face: the plane's when its deepest point lies in the rectangle, else that of the deeper of the two
+	// facets taken alone (the deepest point over the union).
+	const Quat   placement(Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()));
+	const Vec3   origin(0.2, -0.4, 1.1);
+	const auto   at = [&](double x, double y) { return Vec3(origin + placement * Vec3(x, y, 0)); };
+	const Vec3   v0 = at(-1, -0.5), v1 = at(1, -0.5), v2 = at(1, 0.5), v3 = at(-1, 0.5);
+	const Vec3   up = placement * Vec3::UnitZ();
+	const Vec3   across = placement * Vec3(-1, 2, 0).normalized(); // perpendicular to the diagonal, in the plane
+	const double step   = 1e-4;
+	int          faceSteps = 0, edgeSteps = 0;
+	for (const ShapeParams& q : { shape(0.3, 0.08, 0.06, 2, 2), shape(0.25, 0.1, 0.05, 8, 8), shape(0.3, 0.12, 0.06, 4, 10) })
+		for (const double tilt : { 0.3, 0.8, 1.3 })
+			for (const Vec3& crossing : { at(0, 0), at(0.85, 0.425), at(0.95, 0.475), at(-0.9, -0.45) })
+				for (const double overlap : { 0.02, 0.05 }) {
+					const Quat   orientation = Quat(Eigen::AngleAxisd(tilt, placement * Vec3(1, 1, 0.2).normalized())) * placement;
+					const double height      = reach(q, orientation, -up) - overlap;
+					ContactPoint previous;
+					bool         hadPrevious = false;
+					for (int k = -2500; k <= 2500; ++k) {
+						const Pose         p = pose(crossing + k * step * across + height * up, orientation);
+						const ContactPoint a = superellipsoidTriangle(q, p, v0, v1, v2, 1u << 2), b = superellipsoidTriangle(q, p, v0, v2, v3, 1u << 0);
+						const ContactPoint a0 = superellipsoidTriangle(q, p, v0, v1, v2), b0 = superellipsoidTriangle(q, p, v0, v2, v3);
+						const ContactPoint plane = superellipsoidPlane(q, p, v0, up);
+						const ContactPoint& merged = psiAt(q, p, a0.point1) <= psiAt(q, p, b0.point1) ? a0 : b0;
+						ASSERT_TRUE(allFinite(a) && allFinite(b));
+						ASSERT_EQ(a.overlapping + b.overlapping, merged.overlapping ? 1 : 0) << "k=" << k << " merged depth " << merged.depth;
+						if (!merged.overlapping) {
+							hadPrevious = false;
+							continue;
+						}
+						const ContactPoint& c = a.overlapping ? a : b;
+						// the plane's deepest point, the support point scaled onto the plane, in the rectangle: a face contact
+						const Vec3   s       = plane.point2 - p.position;
+						const Vec3   inPlane = placement.conjugate() * (p.position + (p.position - v0).dot(up) / -s.dot(up) * s - origin);
+						const bool   face    = std::abs(inPlane.x()) < 1 - 1e-9 && std::abs(inPlane.y()) < 0.5 - 1e-9;
+						const double error   = std::abs(c.depth - (face ? plane.depth : merged.depth));
+						(face ? faceSteps : edgeSteps) += 1;
+						EXPECT_LT(error, 1e-12) << "k=" << k << (face ? " face" : " edge") << " depth " << c.depth << " merged " << merged.depth
+						                        << " relative deficit " << (merged.depth - c.depth) / merged.depth;
+						EXPECT_LT((c.normal - (face ? plane.normal : merged.normal)).norm(), 1e-9) << "k=" << k;
+						// continuous across the diagonal: the depth varies at most like the translation (a jump shows as 2)
+						if (hadPrevious) {
+							EXPECT_LT(std::abs(c.depth - previous.depth), 2 * step) << "k=" << k;
+						}
+						previous    = c;
+						hadPrevious = true;
+					}
+				}
+	RecordProperty("splitRectangleFaceSteps", faceSteps);
+	RecordProperty("splitRectangleEdgeSteps", edgeSteps);
+	EXPECT_GT(faceSteps, 10000);
+	EXPECT_GT(edgeSteps, 1000);
+}
+
+TEST(Triangle, SplitSquareTiesGoToOneFacet)
+{
+	// Symmetric particles right above the diagonal of a split square, and beyond its corner along the diagonal: both
+	// facets hold the deepest point (on the shared edge, or the shared corner), exactly one reports it. Both winding
+	// orders of the second facet.
+	const Vec3 v0(0, 0, 0), v1(1, 0, 0), v2(1, 1, 0), v3(0, 1, 0);
+	const Quat diagonal(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()));
+	for (const ShapeParams& q : { sphere(0.2), shape(0.3, 0.3, 0.1, 4, 4), shape(0.3, 0.1, 0.1, 2, 2) })
+		for (const bool flipped : { false, true })
+			for (int i = 1; i < 150; ++i) {
+				const double       t = i / 100.0; // beyond the corner (1, 1) from t = 1 on
+				const Pose         p = pose(Vec3(t, t, 0.9 * q.halfLengths.z()), diagonal);
+				const ContactPoint a = superellipsoidTriangle(q, p, v0, v1, v2, 1u << 2);
+				const ContactPoint b = flipped ? superellipsoidTriangle(q, p, v2, v0, v3, 1u << 0) : superellipsoidTriangle(q, p, v0, v2, v3, 1u << 0);
+				const ContactPoint alone = superellipsoidTriangle(q, p, v0, v1, v2);
+				EXPECT_EQ(a.overlapping + b.overlapping, alone.overlapping ? 1 : 0) << "t=" << t << " flipped " << flipped;
+				if (a.overlapping || b.overlapping) {
+					EXPECT_NEAR((a.overlapping ? a : b).depth, alone.depth, 1e-12) << "t=" << t;
+				}
+			}
+}
+
 // ------------------------------------------------------------------ box
 
 TEST(Box, LargeBoxActsAsThePlaneOfItsNearestFace)
@@ -531,26 +770,221 @@ TEST(Box, LargeBoxActsAsThePlaneOfItsNearestFace)
 	EXPECT_FALSE(superellipsoidBox(q, pose(boxCentre + B * Vec3(0, 0, -1.2)), boxCentre, boxOrientation, half).overlapping);
 }
 
+namespace {
+// Smallest psi of the particle over a grid of the box surface (n x n per face): negative when they overlap.
+double sampledMinOverBox(const ShapeParams& q, const Pose& p, const Vec3& centre, const Quat& orientation, const Vec3& half, int n)
+{
+	double best = std::numeric_limits<double>::infinity();
+	for (int axis = 0; axis < 3; ++axis)
+		for (const double side : { -1.0, 1.0 })
+			for (int i = 0; i <= n; ++i)
+				for (int j = 0; j <= n; ++j) {
+					Vec3 u;
+					u[axis]           = side;
+					u[(axis + 1) % 3] = -1 + 2.0 * i / n;
+					u[(axis + 2) % 3] = -1 + 2.0 * j / n;
+					best              = std::min(best, psiAt(q, p, centre + orientation * u.cwiseProduct(half)));
+				}
+	return best;
+}
+} // namespace
+
+TEST(Box, SphereAtFacesEdgesAndCornersMatchesTheClosestPoint)
+{
+	// A sphere against a box: the deepest box point is the box point closest to the centre (the centre clamped to the
+	// box in its frame), depth = r - distance, including the gaps diagonal to an edge or a corner.
+	const double      r = 0.25;
+	const Quat        boxOrientation(Eigen::AngleAxisd(0.4, Vec3(1, 2, -1).normalized()));
+	const Vec3        boxCentre(0.5, -1, 2), half(1, 0.6, 0.3);
+	const Mat3        B = boxOrientation.toRotationMatrix();
+	const Vec3 local[] = {
+		Vec3(0.3, -0.2, 0.5),    // face
+		Vec3(1.1, 0.2, 0.4),     // edge, overlapping
+		Vec3(1.2, -0.7, 0.0),    // edge, overlapping
+		Vec3(1.2, 0.8, 0.1),     // edge: each face plane alone is penetrated by 0.05, the edge is 0.283 away: a gap
+		Vec3(-1.15, -0.7, -0.4), // corner, overlapping
+		Vec3(1.16, 0.76, 0.46),  // corner: a gap, each face plane penetrated by 0.09
+	};
+	for (const Vec3& x : local) {
+		const Vec3         closest = x.cwiseMax(-half).cwiseMin(half);
+		const double       dist    = (x - closest).norm();
+		const Vec3         n       = B * (x - closest) / dist;
+		const ContactPoint c       = superellipsoidBox(sphere(r), pose(boxCentre + B * x, Quat(0.6, 0.0, 0.8, 0.0)), boxCentre, boxOrientation, half);
+		ASSERT_TRUE(allFinite(c));
+		EXPECT_EQ(c.overlapping, dist < r) << x.transpose();
+		EXPECT_NEAR(c.depth, r - dist, 1e-10) << x.transpose();
+		EXPECT_LT((c.normal - n).norm(), 1e-9) << x.transpose();
+		EXPECT_LT((c.point1 - (boxCentre + B * closest)).norm(), 1e-8) << x.transpose();
+	}
+}
+
+TEST(Box, NoContactAcrossTheGapBeyondAnEdgeOrCorner)
+{
+	// Blocky and elongated particles placed beyond an edge or a corner, each within reach of the face planes: overlapping
+	// exactly when a sampled point of the box surface is inside the particle (up to the sampling resolution).
+	std::mt19937      rng(14);
+	const Quat        boxOrientation(Eigen::AngleAxisd(-0.3, Vec3(2, 1, 1).normalized()));
+	const Vec3        boxCentre(-1, 0.5, 0.2), half(0.8, 0.5, 0.4);
+	const Mat3        B = boxOrientation.toRotationMatrix();
+	int               gaps = 0, contacts = 0, gapsWithinFaceReach = 0;
+	for (int k = 0; k < 300; ++k) {
+		const ShapeParams q = k % 2 ? shape(0.3, 0.15, 0.1, uniform(rng, 2, 10), uniform(rng, 2, 10)) : randomShape(rng, 0.3);
+		Vec3              x;
+		for (int i = 0; i < 3; ++i) // beyond two or three faces, within 0.3 of them
+			x[i] = (i == k % 3 && k % 4 ? uniform(rng, -1, 1) * half[i] : half[i] + uniform(rng, 0, 0.3)) * (uniform(rng, -1, 1) < 0 ? -1 : 1);
+		const Pose         p = pose(boxCentre + B * x, randomRotation(rng));
+		const ContactPoint c = superellipsoidBox(q, p, boxCentre, boxOrientation, half);
+		ASSERT_TRUE(allFinite(c));
+		const double sampled = sampledMinOverBox(q, p, boxCentre, boxOrientation, half, 40);
+		if (std::abs(sampled) < 0.05) continue; // too close to touching for the sampling to decide
+		EXPECT_EQ(c.overlapping, sampled < 0) << k << " depth " << c.depth << " sampled psi " << sampled;
+		(c.overlapping ? contacts : gaps) += 1;
+		double leastFacePenetration = std::numeric_limits<double>::infinity(); // the old rule: the box as its nearest face's plane
+		for (int i = 0; i < 3; ++i)
+			for (const double sign : { 1.0, -1.0 })
+				leastFacePenetration = std::min(leastFacePenetration, superellipsoidPlane(q, p, boxCentre + sign * half[i] * B.col(i), sign * B.col(i)).depth);
+		gapsWithinFaceReach += !c.overlapping && leastFacePenetration > 0;
+		// The deepest box point is at least as deep as every sampled one. A face contact is the plane contact, whose
+		// deepest point, the minimiser of psi over the plane, is the support point scaled towards the centre.
+		Vec3 deepest = c.point1;
+		for (int i = 0; i < 3; ++i)
+			for (const double sign : { 1.0, -1.0 })
+				if ((c.normal - sign * B.col(i)).norm() < 1e-12) {
+					const ContactPoint plane = superellipsoidPlane(q, p, boxCentre + sign * half[i] * B.col(i), sign * B.col(i));
+					EXPECT_EQ(c.depth, plane.depth) << k;
+					const double h = (p.position - boxCentre).dot(sign * B.col(i)) - half[i];
+					deepest        = p.position + h / (p.position - plane.point2).dot(sign * B.col(i)) * (plane.point2 - p.position);
+				}
+		const Vec3 onBox = B.transpose() * (deepest - boxCentre);
+		EXPECT_NEAR((onBox.cwiseAbs() - half).maxCoeff(), 0, 1e-12) << k;
+		EXPECT_LE(psiAt(q, p, deepest), sampled + 1e-12) << k;
+	}
+	RecordProperty("boxGapsWithinFaceReach", gapsWithinFaceReach);
+	EXPECT_GT(gaps, 50);
+	EXPECT_GT(gapsWithinFaceReach, 20);
+	EXPECT_GT(contacts, 50);
+}
+
+TEST(Box, ContactIsContinuousFromFaceOverEdgeToCorner)
+{
+	// A rotated blocky particle slides off the top face over an edge, then along the edge over a corner: depth and
+	// normal vary at most like the translation, and the face stretch is the plane contact.
+	const Quat boxOrientation(Eigen::AngleAxisd(0.2, Vec3(0, 1, 1).normalized()));
+	const Vec3 boxCentre(0.3, 0.1, -0.2), half(1, 0.8, 0.5);
+	const Mat3 B = boxOrientation.toRotationMatrix();
+	for (const double s : { 2.0, 4.0, 8.0 }) {
+		const ShapeParams q = shape(0.5, 0.3, 0.2, s, s);
+		const Quat        orientation(Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()));
+		const double      height = reach(q, boxOrientation.conjugate() * orientation, -Vec3::UnitZ()) - 0.05;
+		const double      step   = 1e-5;
+		ContactPoint      previous;
+		double            maxDepthRate = 0, maxNormalRate = 0;
+		int               faceSteps = 0, otherSteps = 0, cornerSteps = 0;
+		for (int k = 0; k <= 100000; ++k) {
+			// 0.45 along x over the edge x = 1, then 0.55 along y over the corner (1, 0.8)
+			const double       t = k * step;
+			const Vec3         local(0.6 + std::min(t, 0.45), 0.45 + std::max(0.0, t - 0.45), half.z() + height);
+			const Pose         p = pose(boxCentre + B * local, boxOrientation * orientation);
+			const ContactPoint c = superellipsoidBox(q, p, boxCentre, boxOrientation, half);
+			ASSERT_TRUE(allFinite(c));
+			if (c.overlapping) {
+				const ContactPoint plane = superellipsoidPlane(q, p, boxCentre + half.z() * B.col(2), B.col(2));
+				if ((c.normal - B.col(2)).norm() < 1e-12) {
+					++faceSteps;
+					EXPECT_EQ(c.depth, plane.depth);
+				} else {
+					++otherSteps;
+					EXPECT_LT(c.depth, plane.depth + 1e-12);
+					cornerSteps += (B.transpose() * (c.point1 - boxCentre) - half).norm() < 1e-9;
+				}
+			}
+			if (k > 0) {
+				maxDepthRate  = std::max(maxDepthRate, std::abs(c.depth - previous.depth) / step);
+				maxNormalRate = std::max(maxNormalRate, (c.normal - previous.normal).norm() / step);
+			}
+			previous = c;
+		}
+		RecordProperty("boxPathFaceSteps_s" + std::to_string(int(s)), faceSteps);
+		RecordProperty("boxPathEdgeOrCornerSteps_s" + std::to_string(int(s)), otherSteps);
+		RecordProperty("boxPathCornerSteps_s" + std::to_string(int(s)), cornerSteps);
+		EXPECT_GT(faceSteps, 1000) << "s=" << s;
+		EXPECT_GT(otherSteps, 1000) << "s=" << s;
+		EXPECT_GT(cornerSteps, 200) << "s=" << s;
+		RecordProperty("boxPathMaxDepthRate_s" + std::to_string(int(s)), std::to_string(maxDepthRate));
+		RecordProperty("boxPathMaxNormalRate_s" + std::to_string(int(s)), std::to_string(maxNormalRate));
+		EXPECT_LT(maxDepthRate, 2) << "s=" << s; // smooth: < 1.2 (the curvature of blocky shapes); a jump of 2e-5 shows as 2
+		EXPECT_LT(maxNormalRate, 50) << "s=" << s; // a jump of 5e-4 would show as 50
+	}
+}
+
+TEST(Box, RandomPosesIncludingInsideStayFinite)
+{
+	std::mt19937      rng(15);
+	const Vec3        half(0.7, 0.4, 0.2);
+	const Quat        boxOrientation(Eigen::AngleAxisd(1.0, Vec3(1, 1, 1).normalized()));
+	for (int k = 0; k < 3000; ++k) {
+		const ShapeParams q = randomShape(rng, 0.4);
+		Vec3              x(uniform(rng, -1.5, 1.5), uniform(rng, -1.2, 1.2), uniform(rng, -1, 1));
+		if (k % 5 == 0) x = x.cwiseMax(-half).cwiseMin(half); // on the surface: faces, edges, corners, and inside
+		if (k % 7 == 0) x = Vec3(half.x(), half.y(), half.z()).cwiseProduct(Vec3(k % 2 ? 1 : -1, 1, -1));
+		const ContactPoint c = superellipsoidBox(q, pose(boxOrientation * x, randomRotation(rng)), Vec3::Zero(), boxOrientation, half);
+		ASSERT_TRUE(allFinite(c)) << k;
+		EXPECT_NEAR(c.normal.norm(), 1, 1e-12) << k;
+		EXPECT_EQ(c.overlapping, c.depth > 0);
+		EXPECT_LT(c.depth, 2 * (q.halfLengths.maxCoeff() + half.maxCoeff()));
+	}
+}
+
 // ------------------------------------------------------------------ curvature and Hertz radius
 
 TEST(Hertz, SpheresEllipsoidAndFlatClosedForms)
 {
-	const double r1 = 0.5, r2 = 0.2;
-	const Vec3   n = Vec3(1, 2, -2).normalized();
-	const Pose   p1 = pose(Vec3(0.1, 0.2, 0.3), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitY())));
-	const Pose   p2 = pose(p1.position + (r1 + r2) * n);
-	const Vec3   touch = p1.position + r1 * n;
-	const Mat3   K1 = globalCurvature(sphere(r1), p1, touch), K2 = globalCurvature(sphere(r2), p2, touch);
-	EXPECT_NEAR(hertzRadius(K1, K2, n, 1e-6, 1e6), r1 * r2 / (r1 + r2), 1e-12);
-	EXPECT_NEAR(hertzRadius(K1, Mat3::Zero(), n, 1e-6, 1e6), r1, 1e-12);
-	EXPECT_EQ(hertzRadius(Mat3::Zero(), Mat3::Zero(), n, 1e-6, 1e6), 1e6);
-	EXPECT_EQ(hertzRadius(K1, K2, n, 0.3, 1e6), 0.3);
-	// rotated ellipsoid at the end of its a axis on a flat: principal curvatures a/b^2, a/c^2
-	const double a = 0.6, b = 0.3, c = 0.2;
-	const Pose   pe = pose(Vec3(1, 1, 1), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized())));
-	const Vec3   axis = pe.orientation * Vec3::UnitX();
-	const Vec3   tip = pe.position + a * axis * (1 + 1e-9); // slightly off the surface: projected back
-	const Mat3   Ke = globalCurvature(shape(a, b, c, 2, 2), pe, tip);
-	EXPECT_NEAR(hertzRadius(Ke, Mat3::Zero(), axis, 1e-6, 1e6), b * c / a, 1e-7);
+	const double      r1 = 0.5, r2 = 0.2, depth = 1e-4;
+	const Vec3        n = Vec3(1, 2, -2).normalized();
+	const Pose        p1 = pose(Vec3(0.1, 0.2, 0.3), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitY())));
+	const Pose        p2 = pose(p1.position + (r1 + r2) * n);
+	const Vec3        touch = p1.position + r1 * n;
+	const ShapeParams s1 = sphere(r1), s2 = sphere(r2);
+	const PlacedShape b1 { &s1, p1.orientation }, b2 { &s2, p2.orientation };
+	const Mat3        K1 = globalCurvature(s1, p1, touch), K2 = globalCurvature(s2, p2, touch);
+	const HertzRadii  pair = contactHertzRadii(K1, K2, n, depth, 1e-6, b1, &b2);
+	EXPECT_NEAR(pair.forceRadius, r1 * r2 / (r1 + r2), 1e-12);
+	EXPECT_NEAR(pair.contactRadius, r1 * r2 / (r1 + r2), 1e-12);
+	EXPECT_NEAR(contactHertzRadii(K1, Mat3::Zero(), n, depth, 1e-6, b1).forceRadius, r1, 1e-12);
+	EXPECT_EQ(contactHertzRadii(K1, K2, n, depth, 0.3, b1, &b2).forceRadius, 0.3);
+	// rotated ellipsoid at the end of its a axis on a flat: principal curvatures a/b^2, a/c^2, Hertz's elliptical solution
+	const double      a = 0.6, b = 0.3, c = 0.2;
+	const ShapeParams e = shape(a, b, c, 2, 2);
+	const Pose        pe = pose(Vec3(1, 1, 1), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized())));
+	const Vec3        axis = pe.orientation * Vec3::UnitX();
+	const Vec3        tip = pe.position + a * axis * (1 + 1e-9); // slightly off the surface: projected back
+	const Mat3        Ke = globalCurvature(e, pe, tip);
+	const HertzRadii  expected = ellipticalHertz(a / (b * b), a / (c * c), depth, 1e300, 1e300);
+	const HertzRadii  got = contactHertzRadii(Ke, Mat3::Zero(), axis, depth, 1e-6, { &e, pe.orientation });
+	EXPECT_NEAR(got.forceRadius / expected.forceRadius, 1, 1e-7);
+	EXPECT_NEAR(got.contactRadius / expected.contactRadius, 1, 1e-7);
 	EXPECT_NEAR((pe.orientation * Vec3::UnitY()).dot(Ke * (pe.orientation * Vec3::UnitY())), a / (b * b), 1e-7);
+}
+
+TEST(Hertz, FlatFacesAreBoundedByTheBodysWidth)
+{
+	// a blocky particle lying on its large face: zero curvature at the face centre, the contact as wide as the face
+	const ShapeParams block = shape(0.3, 0.2, 0.1, 8, 8);
+	const Quat        turn(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+	const Vec3        down = -Vec3::UnitZ();
+	const Mat3        K = globalCurvature(block, pose(Vec3::Zero(), turn), Vec3(0, 0, -0.1));
+	EXPECT_LT(K.norm(), 1e-9);
+	for (double depth : { 1e-5, 1e-4 }) {
+		const HertzRadii r = contactHertzRadii(K, Mat3::Zero(), down, depth, 1e-6, { &block, turn });
+		// curvatures depth/0.3^2 and depth/0.2^2 along the face's axes, whatever the turn about the normal
+		const HertzRadii expected = ellipticalHertz(depth / 0.09, depth / 0.04, depth, 1e300, 1e300);
+		EXPECT_NEAR(r.forceRadius / expected.forceRadius, 1, 1e-9) << depth;
+		EXPECT_NEAR(r.contactRadius / expected.contactRadius, 1, 1e-9) << depth;
+	}
+	// the narrower of two bodies bounds the contact
+	const ShapeParams narrow = shape(0.05, 0.05, 0.1, 8, 8);
+	const PlacedShape other { &narrow, turn };
+	const HertzRadii  both = contactHertzRadii(K, Mat3::Zero(), down, 1e-4, 1e-6, { &block, turn }, &other);
+	const HertzRadii  expected = ellipticalHertz(1e-4 / 0.0025, 1e-4 / 0.0025, 1e-4, 1e300, 1e300);
+	EXPECT_NEAR(both.forceRadius / expected.forceRadius, 1, 1e-9);
 }

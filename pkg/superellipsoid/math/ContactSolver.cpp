@@ -7,9 +7,13 @@
 // Deviation from the paper, for blocky shapes: normal = normalize(n1(P1) - n2(P2)) from the two outward surface normals,
 // depth = (P1 - P2) . normal, because P1 and P2 need not lie on a common normal (see superellipsoidPair).
 #include "ContactSolver.hpp"
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace sqmath {
 namespace {
@@ -37,6 +41,25 @@ namespace {
 		const double diff = 0.5 * (m(0, 0) - m(1, 1));
 		const double half = std::sqrt(diff * diff + m(0, 1) * m(0, 1));
 		return Vec2(mean - half, mean + half);
+	}
+
+	// W^-1 g for a symmetric W, each eigenvalue of W that is not positive beyond rounding replaced by
+	// max(1e-2 max |eigenvalue|, minFloor). The closed-form determinant of a singular W (both potentials flat along a
+	// tangent, as on the flat faces of blocky shapes) is cancellation noise of either sign, and so is the smaller
+	// eigenvalue up to about eps |eig[1]|: taken at face value they give an infinite or uphill step.
+	Vec2 modifiedInverse(const Mat2& W, const Vec2& g, double minFloor)
+	{
+		const Vec2   eig   = symmetricEigenvalues(W);
+		const double noise = 1e-10 * std::abs(eig[1]);
+		if (eig[0] > noise) // positive definite: Cramer's rule (the common case, kept cheap)
+			return Vec2(W(1, 1) * g[0] - W(0, 1) * g[1], W(0, 0) * g[1] - W(0, 1) * g[0]) / (W(0, 0) * W(1, 1) - W(0, 1) * W(0, 1));
+		// the longer row of W - eig[1] I is orthogonal to the eigenvector of eig[1] (no row: W is a multiple of I)
+		const Vec2   r0(W(0, 0) - eig[1], W(0, 1)), r1(W(0, 1), W(1, 1) - eig[1]);
+		const Vec2&  r     = r0.squaredNorm() >= r1.squaredNorm() ? r0 : r1;
+		const Vec2   v1    = r.squaredNorm() > 0 ? Vec2(Vec2(-r[1], r[0]).normalized()) : Vec2::UnitX();
+		const Vec2   v0(-v1[1], v1[0]);
+		const double floor = std::max(1e-2 * eig.cwiseAbs().maxCoeff(), minFloor);
+		return v0.dot(g) / floor * v0 + v1.dot(g) / (eig[1] > 0 ? eig[1] : floor) * v1;
 	}
 
 	// Direction of the ray from the centre through x; the centre itself has none, any direction will do there.
@@ -75,7 +98,9 @@ namespace {
 	// The point of surface A on the ray through y, and both potentials there. psi_A is evaluated at y itself, which
 	// saves a gauge evaluation: G is homogeneous of degree 1, so G(y) = sqrt(psi_A(y) + 1), and along the ray grad psi_A
 	// scales like G while the Hessian of psi_A is constant. Not finite when y is the centre.
-	PotentialsAt potentialsOnRay(const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3& y)
+	// Flattened, like kktNewtonStep (the two hot functions of every Newton iteration): otherwise GCC leaves small Eigen
+	// helpers out of line once the rest of this file uses them too, which costs a few per cent.
+	[[gnu::flatten]] PotentialsAt potentialsOnRay(const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3& y)
 	{
 		PotentialsAt p;
 		p.own              = scaledPotential(a, y);
@@ -91,8 +116,9 @@ namespace {
 
 	// One Newton step of the KKT system [grad psiB + lambda grad psiA = 0, psiA = 0] from a point on surface A. At a
 	// feasible point the 4x4 system reduces exactly to the 2x2 one in the tangent plane (null-space method), which shows
-	// when the Lagrangian Hessian is indefinite (far from the solution): it is then shifted to positive definite so that
-	// the step always descends psiB. lambda comes from least squares, which keeps the convergence quadratic.
+	// when the Lagrangian Hessian is indefinite or singular (far from the solution, or on flat faces): its offending
+	// eigenvalue is then raised so that the step always descends psiB, Newton's step kept along the other eigenvector.
+	// lambda comes from least squares, which keeps the convergence quadratic.
 	struct TangentStep {
 		Vec3   step;         // tangent to surface A, local frame
 		double lambda;       // least-squares multiplier
@@ -101,7 +127,7 @@ namespace {
 		double normalTurn;   // predicted rotation (rad) of the normal of A and of psiB's level set over the step
 	};
 
-	TangentStep kktNewtonStep(const PotentialsAt& p, double maxStep)
+	[[gnu::flatten]] TangentStep kktNewtonStep(const PotentialsAt& p, double maxStep)
 	{
 		const Vec3&  gA = p.own.gradient;
 		const Vec3&  gB = p.other.gradient;
@@ -113,13 +139,8 @@ namespace {
 		const Vec2  g = T.transpose() * gB;
 		Mat2        W = T.transpose() * (p.other.hessian + s.lambda * p.own.hessian) * T;
 		W(0, 1) = W(1, 0) = 0.5 * (W(0, 1) + W(1, 0));
-		const Vec2 eig    = symmetricEigenvalues(W);
-		if (!(eig[0] > 0)) // the shift bounds the step by maxStep
-			W.diagonal().array() += std::max(1e-2 * eig.cwiseAbs().maxCoeff(), gBnorm / maxStep) - eig[0];
-		const double det = W(0, 0) * W(1, 1) - W(0, 1) * W(0, 1);
-		Vec2         d   = Vec2(W(0, 1) * g[1] - W(1, 1) * g[0], W(0, 1) * g[0] - W(0, 0) * g[1]) / det;
-		if (!(d.norm() <= maxStep)) // also catches a singular W (flat faces of blocky shapes)
-			d *= maxStep / d.norm();
+		Vec2 d = -modifiedInverse(W, g, gBnorm / maxStep); // the floor bounds the step by maxStep along that eigenvector
+		if (!(d.norm() <= maxStep)) d *= maxStep / d.norm();
 		s.step         = T * d;
 		s.misalignment = gBnorm > 0 ? g.norm() / gBnorm : 0;
 		s.decrement    = -g.dot(d);
@@ -206,21 +227,74 @@ namespace {
 		return r;
 	}
 
-	// Newton from `guess` (or from the centre line when null), retried from the centre line when it fails or ends at a
-	// spurious local minimum: lambda < 0 (psiB decreases into A) although B's centre is outside A.
+	// Where to restart Newton when a start fails, best first: the support points of A towards B's centre and along the
+	// hint axis (e.g. the previous normal), then the box-grid points of A (face centres, edge midpoints, corners, put on
+	// the surface) with the lowest psiB. A cold start from the centre line can fail where the centre line misses the
+	// overlap (long bodies crossing end to end) or both potentials are flat (flat faces of blocky shapes).
+	std::vector<Vec3> restartPoints(const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3& centreB, const Vec3& hint)
+	{
+		std::vector<Vec3> starts { supportPoint(a, rayThrough(centreB)) };
+		if (hint.squaredNorm() > 0) starts.push_back(supportPoint(a, hint));
+		std::vector<std::pair<double, Vec3>> grid;
+		for (int i = -1; i <= 1; ++i)
+			for (int j = -1; j <= 1; ++j)
+				for (int k = -1; k <= 1; ++k)
+					if (i || j || k) {
+						const Vec3 x = radialProjection(a, Vec3(i, j, k).cwiseProduct(a.halfLengths));
+						grid.emplace_back(gauge(b, toB.rotation * x + toB.offset), x);
+					}
+		const int kept = 2; // the two lowest: at a crossing of long bodies, the corner and end-face centre nearest the other
+		std::partial_sort(grid.begin(), grid.begin() + kept, grid.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+		for (int n = 0; n < kept; ++n) starts.push_back(grid[n].second);
+		return starts;
+	}
+
+	// The retries of deepestPoint after a failed first start (a separate function: the common path stays small). A
+	// centre inside A is a deep overlap, which the caller flags whatever the deepest point: no restart points then.
+	[[gnu::noinline]] DeepestPoint retried(
+	        const ShapeParams&    a,
+	        const ShapeParams&    b,
+	        const RelativeFrame&  toB,
+	        bool                  fromGuess,
+	        const Vec3&           centreB,
+	        bool                  centreBInside,
+	        const Vec3&           hint,
+	        double                tolLength,
+	        const SolverSettings& settings,
+	        DeepestPoint          r)
+	{
+		const auto acceptable = [&] { return r.converged && (r.lambda >= 0 || centreBInside); };
+		const auto retry      = [&](const Vec3& start) {
+			const int spent = r.iterations;
+			r               = newtonDeepestPoint(a, b, toB, start, false, tolLength, settings);
+			r.iterations += spent;
+			return acceptable();
+		};
+		if (fromGuess && retry(centreB)) return r;
+		if (!centreBInside)
+			for (const Vec3& start : restartPoints(a, b, toB, centreB, hint))
+				if (retry(start)) return r;
+		r.converged = acceptable();
+		return r;
+	}
+
+	// Newton from `guess` (or from the centre line when null). When that fails or ends at a spurious local minimum
+	// (lambda < 0: psiB decreases into A although B's centre is outside A), retried from the centre line, then from the
+	// restart points. `hint`: a direction (local frame of A) along which the deepest point may lie, or zero.
 	DeepestPoint deepestPoint(
-	        const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3* guess, bool warm, double tolLength, const SolverSettings& settings)
+	        const ShapeParams&    a,
+	        const ShapeParams&    b,
+	        const RelativeFrame&  toB,
+	        const Vec3*           guess,
+	        bool                  warm,
+	        const Vec3&           hint,
+	        double                tolLength,
+	        const SolverSettings& settings)
 	{
 		const Vec3   centreB       = -(toB.rotation.transpose() * toB.offset);
 		const bool   centreBInside = isInside(a, centreB);
-		const auto   acceptable    = [&](const DeepestPoint& r) { return r.converged && (r.lambda >= 0 || centreBInside); };
 		DeepestPoint r             = newtonDeepestPoint(a, b, toB, guess ? *guess : centreB, warm, tolLength, settings);
-		if (guess && !acceptable(r)) {
-			const int spent = r.iterations;
-			r               = newtonDeepestPoint(a, b, toB, centreB, false, tolLength, settings);
-			r.iterations += spent;
-		}
-		r.converged         = acceptable(r);
+		if (!(r.converged && (r.lambda >= 0 || centreBInside))) r = retried(a, b, toB, guess != nullptr, centreB, centreBInside, hint, tolLength, settings, r);
 		r.otherCentreInside = centreBInside;
 		return r;
 	}
@@ -333,7 +407,13 @@ bool mayOverlap(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, co
 }
 
 ContactPoint superellipsoidPair(
-        const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, PairWarmStart& warm, const SolverSettings& settings)
+        const ShapeParams&    s1,
+        const Pose&           p1,
+        const ShapeParams&    s2,
+        const Pose&           p2,
+        PairWarmStart&        warm,
+        const SolverSettings& settings,
+        const Vec3&           hintAxis)
 {
 	const Mat3          R1 = p1.orientation.toRotationMatrix(), R2 = p2.orientation.toRotationMatrix();
 	const RelativeFrame to2 { R2.transpose() * R1, R2.transpose() * (p1.position - p2.position) };
@@ -341,10 +421,12 @@ ContactPoint superellipsoidPair(
 	const double        tolLength = settings.relativeTolerance * std::min(s1.halfLengths.minCoeff(), s2.halfLengths.minCoeff());
 
 	// New contacts: P1 from the centre line; P2 from P1, which is close to it unless the overlap is deep.
-	const DeepestPoint d1     = deepestPoint(s1, s2, to2, warm.valid ? &warm.local1 : nullptr, warm.valid, tolLength, settings);
+	// Failed starts are retried (see deepestPoint), towards body 2 along the hint axis for P1 and away from it for P2.
+	const Vec3         hint1  = R1.transpose() * hintAxis, hint2 = R2.transpose() * -hintAxis;
+	const DeepestPoint d1     = deepestPoint(s1, s2, to2, warm.valid ? &warm.local1 : nullptr, warm.valid, hint1, tolLength, settings);
 	const Vec3         p1In2  = to2.rotation * d1.point + to2.offset;
 	const Vec3*        guess2 = warm.valid ? &warm.local2 : d1.converged ? &p1In2 : nullptr;
-	const DeepestPoint d2     = deepestPoint(s2, s1, to1, guess2, warm.valid, tolLength, settings);
+	const DeepestPoint d2     = deepestPoint(s2, s1, to1, guess2, warm.valid, hint2, tolLength, settings);
 
 	// With a centre inside the other body (deep overlap, or containment, where the deepest point of the contained body
 	// is not in the container at all) the deepest points no longer describe a contact: overlapping but flagged.
@@ -367,17 +449,53 @@ ContactPoint superellipsoidPair(
 	return c;
 }
 
+ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& hintAxis)
+{
+	// Candidate axes: the centre line, the hint, the principal axes of both bodies and their cross products (the
+	// edge-edge axes of blocky shapes crossing).
+	const Mat3        R1 = p1.orientation.toRotationMatrix(), R2 = p2.orientation.toRotationMatrix();
+	const Vec3        d  = p2.position - p1.position;
+	std::vector<Vec3> axes { normalizedOr(d, Vec3::Zero()), normalizedOr(hintAxis, Vec3::Zero()) };
+	for (int i = 0; i < 3; ++i) {
+		axes.push_back(R1.col(i));
+		axes.push_back(R2.col(i));
+		for (int j = 0; j < 3; ++j)
+			axes.push_back(R1.col(i).cross(R2.col(j)));
+	}
+	// Along each axis: the overlap of the two extents (sum of the support extents minus the centre distance) and the
+	// middle of their common part (of the gap when apart). The contact point fits these middles by least squares, the
+	// narrow overlaps weighing most: it then sits in the overlap region (at the crossing of two long bodies, not on
+	// their centre line).
+	const double tiny = 1e-6 * std::min(s1.halfLengths.minCoeff(), s2.halfLengths.minCoeff());
+	ContactPoint c;
+	c.depth = std::numeric_limits<double>::infinity();
+	Mat3 normalMatrix = Mat3::Zero();
+	Vec3 rhs          = Vec3::Zero();
+	for (const Vec3& axis : axes) {
+		if (!(axis.norm() > 1e-6)) continue; // none: centres coincide, no hint, parallel axes
+		const Vec3   u       = d.dot(axis) < 0 ? Vec3(-axis.normalized()) : Vec3(axis.normalized());
+		const double r1      = extentAlong(s1, p1.orientation, u), r2 = extentAlong(s2, p2.orientation, u);
+		const double c1      = p1.position.dot(u), c2 = p2.position.dot(u);
+		const double overlap = r1 + r2 - (c2 - c1);
+		const double middle  = 0.5 * (std::max(c1 - r1, c2 - r2) + std::min(c1 + r1, c2 + r2));
+		const double weight  = 1 / (overlap * overlap + tiny * tiny);
+		normalMatrix += weight * u * u.transpose();
+		rhs += weight * middle * u;
+		if (overlap < c.depth) {
+			c.depth  = overlap;
+			c.normal = u;
+		}
+	}
+	c.contactPoint = normalMatrix.ldlt().solve(rhs); // positive definite: body 1's axes are among the candidates
+	c.point1       = c.contactPoint + 0.5 * c.depth * c.normal;
+	c.point2       = c.contactPoint - 0.5 * c.depth * c.normal;
+	c.overlapping  = c.depth > 0;
+	return c;
+}
+
 ContactPoint centreLineContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2)
 {
-	ContactPoint c;
-	c.normal          = normalizedOr(p2.position - p1.position, Vec3::UnitZ());
-	const Vec3 local1 = p1.orientation.conjugate() * c.normal, local2 = p2.orientation.conjugate() * (-c.normal);
-	c.point1          = p1.position + p1.orientation * radialProjection(s1, local1);
-	c.point2          = p2.position + p2.orientation * radialProjection(s2, local2);
-	c.contactPoint    = 0.5 * (c.point1 + c.point2);
-	c.depth           = (c.point1 - c.point2).dot(c.normal);
-	c.overlapping     = c.depth > 0;
-	return c;
+	return separatingAxisContact(s1, p1, s2, p2, Vec3::Zero());
 }
 
 ContactPoint superellipsoidPlane(const ShapeParams& s, const Pose& p, const Vec3& planePoint, const Vec3& planeNormal)
@@ -412,15 +530,40 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 	const Vec3   support  = c + R * supportPoint(s, R.transpose() * -side);
 	const Vec3   planeMin = c + h / (c - support).dot(side) * (support - c);
 	const Vec3   bary     = barycentric(planeMin, v0, v1, v2);
-	if (bary.minCoeff() >= 0) return contactWithDeepestPoint(s, p, R, planeMin, side);
-	for (int i = 0; i < 3; ++i) // edge (v_i, v_i+1) is opposite vertex i+2
-		if ((coplanarEdges >> i & 1u) && bary[(i + 2) % 3] < 0) return ContactPoint {};
+
+	// Coplanar neighbours (a split rectangle): the contact belongs to the facet that holds the deepest point of the
+	// merged face, and each facet can tell from its own Q. A Q off the shared edges is also the merged face's (the
+	// merged face is this facet around it, and a local minimum of a convex function over a convex face is global); a Q
+	// on a shared edge is the merged face's only if no neighbour offers a descent, so it is claimed only when psi's
+	// in-plane descent at Q points into this facet: exact where the facets' angles at the ends of the shared edge are
+	// at most 90 degrees (always so across the diagonal of a rectangle). Where the two facets tie (the plane's minimiser
+	// on the shared edge, or the descent along it) the side of the plane through the shared edge and the particle
+	// centre decides, which both facets compute alike.
+	const Vec3     vertex[3] = { v0, v1, v2 };
+	const auto     isShared  = [&](int k) { return bool(coplanarEdges >> ((k + 1) % 3) & 1u); }; // the edge opposite vertex k
+	const double   tieBand   = 1e-12 * longestEdge;
+	const auto     ownsTies  = [&](int k) { // the shared edge's ends in lexicographic order: the same for both facets
+		const Vec3 &x = vertex[(k + 1) % 3], &y = vertex[(k + 2) % 3];
+		const bool  ordered = std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
+		const Vec3 &a = ordered ? x : y, &b = ordered ? y : x;
+		return (b - a).cross(vertex[k] - a).dot(c - a) > 0;
+	};
+	const auto distanceToEdge = [&](int k) { return bary[k] * faceNormal.norm() / (vertex[(k + 2) % 3] - vertex[(k + 1) % 3]).norm(); };
+	bool       inside = true, faceClaimed = true;
+	for (int k = 0; k < 3; ++k) {
+		if (isShared(k) && std::abs(distanceToEdge(k)) <= tieBand)
+			faceClaimed = faceClaimed && ownsTies(k);
+		else if (!(bary[k] >= 0))
+			inside = false;
+	}
+	if (inside) return faceClaimed ? contactWithDeepestPoint(s, p, R, planeMin, side) : ContactPoint {};
 
 	const Vec3   local[3]  = { R.transpose() * (v0 - c), R.transpose() * (v1 - c), R.transpose() * (v2 - c) };
 	const Vec3   localMin  = R.transpose() * (planeMin - c);
 	const double tolLength = 1e-10 * s.halfLengths.minCoeff();
 	Vec3         best      = Vec3::Zero();
 	double       bestGauge = std::numeric_limits<double>::infinity();
+	unsigned     bestEdges = 0; // bit k: best lies on the edge opposite vertex k
 	for (int k = 0; k < 3; ++k) {
 		if (!(bary[k] < 0)) continue;
 		const Vec3&  a = local[(k + 1) % 3];
@@ -430,46 +573,138 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 		if (G < bestGauge) {
 			bestGauge = G;
 			best      = q;
+			// an end is a vertex, on the edges opposite the two other vertices
+			bestEdges = 1u << k | (q == a ? 1u << (k + 2) % 3 : 0u) | (q == b ? 1u << (k + 1) % 3 : 0u);
 		}
 	}
-	return contactWithDeepestPoint(s, p, R, c + R * best, side);
+	bool claimed = true;
+	for (int k = 0; k < 3; ++k) {
+		if (!(bestEdges >> k & 1u) || !isShared(k)) continue;
+		const Vec3&  a       = vertex[(k + 1) % 3];
+		const Vec3   e       = vertex[(k + 2) % 3] - a, w = vertex[k] - a;
+		const Vec3   into    = w - w.dot(e) / e.squaredNorm() * e; // in the plane, across the edge into this facet
+		const Vec3   g       = R * scaledPotential(s, best).gradient;
+		const double descent = -g.dot(into) / into.norm();
+		claimed              = claimed && (std::abs(descent) <= 1e-12 * g.norm() ? ownsTies(k) : descent > 0);
+	}
+	return claimed ? contactWithDeepestPoint(s, p, R, c + R * best, side) : ContactPoint {};
+}
+
+namespace {
+	// Plane contact through the box face of least penetration (face offset minus the particle's extent along the face
+	// normal: support function, the shape being centrally symmetric). For a particle centre inside the box, where no
+	// deepest point describes the contact.
+	ContactPoint leastPenetratedFace(const ShapeParams& s, const Pose& p, const Vec3& boxCentre, const Mat3& B, const Mat3& R, const Vec3& half)
+	{
+		const Vec3 offset     = B.transpose() * (p.position - boxCentre);
+		double     least      = std::numeric_limits<double>::infinity();
+		Vec3       faceNormal = B.col(2);
+		double     faceOffset = half[2];
+		for (int k = 0; k < 3; ++k) {
+			const Vec3   axis  = B.col(k);
+			const double reach = (R * supportPoint(s, R.transpose() * axis)).dot(axis);
+			for (const double sign : { 1.0, -1.0 }) {
+				const double penetration = half[k] + reach - sign * offset[k];
+				if (penetration < least) {
+					least      = penetration;
+					faceNormal = sign * axis;
+					faceOffset = half[k];
+				}
+			}
+		}
+		return superellipsoidPlane(s, p, boxCentre + faceOffset * faceNormal, faceNormal);
+	}
 }
 
 ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& boxCentre, const Quat& boxOrientation, const Vec3& boxHalfExtents)
 {
-	// Penetration through each face = face offset minus the particle's extent along the face normal (support function;
-	// the shape is centrally symmetric). The face of least penetration decides, so the box's edges and corners act as
-	// the extended faces: exact for face contacts (walls), conservative near edges and corners.
-	const Mat3 B      = boxOrientation.toRotationMatrix();
-	const Mat3 R      = p.orientation.toRotationMatrix();
-	const Vec3 offset = B.transpose() * (p.position - boxCentre);
-	double     least  = std::numeric_limits<double>::infinity();
-	Vec3       faceNormal = B.col(2);
-	double     faceOffset = boxHalfExtents[2];
+	// Q = the box point deepest in the particle = minimiser of the convex psi over the solid box. With the particle
+	// centre outside, Q lies on a face whose plane has the centre on its outer side (psi decreases outwards through the
+	// face there), which leaves at most three faces. On such a face the minimiser over its plane is the support point
+	// scaled towards the centre: when it lies within the face it is Q (no box point is deeper than the plane's deepest)
+	// and the contact is exactly the plane contact. Otherwise each of these faces has its minimiser on one of its edges
+	// towards that point, and Q is the deepest of them: an edge or corner contact, continuous with the face contact
+	// (where the plane's minimiser reaches the edge both are the same point), and a gap when the edge is out of reach.
+	const Mat3   B          = boxOrientation.toRotationMatrix();
+	const Mat3   R          = p.orientation.toRotationMatrix();
+	const Vec3   centre     = B.transpose() * (p.position - boxCentre); // particle centre, box frame
+	const auto   toParticle = [&](const Vec3& x) { return Vec3(R.transpose() * (B * (x - centre))); }; // box frame -> particle frame
+	const double tolLength  = 1e-10 * s.halfLengths.minCoeff();
+	Vec3         best       = Vec3::Zero();
+	double       bestGauge  = std::numeric_limits<double>::infinity();
+	Vec3         bestNormal = B.col(2);
 	for (int k = 0; k < 3; ++k) {
-		const Vec3   axis  = B.col(k);
-		const double reach = (R * supportPoint(s, R.transpose() * axis)).dot(axis);
-		for (const double sign : { 1.0, -1.0 }) {
-			const double penetration = boxHalfExtents[k] + reach - sign * offset[k];
-			if (penetration < least) {
-				least      = penetration;
-				faceNormal = sign * axis;
-				faceOffset = boxHalfExtents[k];
+		const double height = std::abs(centre[k]) - boxHalfExtents[k];
+		if (!(height > 0)) continue;
+		const double sign     = centre[k] > 0 ? 1 : -1;
+		const Vec3   normal   = sign * B.col(k);
+		const Vec3   support  = B.transpose() * (R * supportPoint(s, R.transpose() * -normal)); // from the centre, box frame
+		const Vec3   planeMin = centre + height / (-sign * support[k]) * support;
+		const int    i = (k + 1) % 3, j = (k + 2) % 3;
+		if (std::abs(planeMin[i]) <= boxHalfExtents[i] && std::abs(planeMin[j]) <= boxHalfExtents[j])
+			return superellipsoidPlane(s, p, boxCentre + boxHalfExtents[k] * normal, normal);
+		for (const int e : { i, j }) {
+			if (!(std::abs(planeMin[e]) > boxHalfExtents[e])) continue;
+			const int o = e == i ? j : i; // the edge x_k = +-h_k, x_e = +-h_e runs along axis o
+			Vec3      a = Vec3::Zero();
+			a[k]        = sign * boxHalfExtents[k];
+			a[e]        = std::copysign(boxHalfExtents[e], planeMin[e]);
+			a[o]        = -boxHalfExtents[o];
+			Vec3 b      = a;
+			b[o]        = boxHalfExtents[o];
+			const Vec3   q = segmentMinimiser(s, toParticle(a), toParticle(b), 0.5 * (planeMin[o] / boxHalfExtents[o] + 1), tolLength);
+			const double G = gauge(s, q);
+			if (G < bestGauge) {
+				bestGauge  = G;
+				best       = q;
+				bestNormal = normal;
 			}
 		}
 	}
-	return superellipsoidPlane(s, p, boxCentre + faceOffset * faceNormal, faceNormal);
+	if (bestGauge == std::numeric_limits<double>::infinity()) return leastPenetratedFace(s, p, boxCentre, B, R, boxHalfExtents);
+	return contactWithDeepestPoint(s, p, R, p.position + R * best, bestNormal);
 }
 
-double hertzRadius(const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double minRadius, double maxRadius)
+namespace {
+	// depth / h^2 along each body axis (h its half-length), in global coordinates: the order of the flat-face bound.
+	Mat3 halfLengthTensor(const PlacedShape& body)
+	{
+		const Mat3 R = body.orientation.toRotationMatrix();
+		return R * body.shape->halfLengths.cwiseAbs2().cwiseInverse().asDiagonal() * R.transpose();
+	}
+}
+
+HertzRadii contactHertzRadii(const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double depth, double minRadius, const PlacedShape& body1,
+                             const PlacedShape* body2)
 {
 	const Mat32 T = tangentBasis(normal.normalized());
 	Mat2        K = T.transpose() * (curvature1 + curvature2) * T;
 	K(0, 1) = K(1, 0) = 0.5 * (K(0, 1) + K(1, 0));
-	const Vec2   k       = symmetricEigenvalues(K).cwiseMax(0.0);
-	const double product = k[0] * k[1];
-	if (!(product * maxRadius * maxRadius > 1)) return maxRadius; // flat (or NaN) in some direction
-	return std::clamp(1 / std::sqrt(product), minRadius, maxRadius);
+	// Principal directions of K, made definite where K is (nearly) isotropic, e.g. flat, by a bound-sized term along the
+	// bodies' axes: the curvatures along them are K's eigenvalues exactly for isotropic K and to second order in
+	// depth / (w^2 |k1 - k2|) otherwise.
+	Mat3 bodies = halfLengthTensor(body1);
+	if (body2) bodies += halfLengthTensor(*body2);
+	Eigen::SelfAdjointEigenSolver<Mat2> principal;
+	principal.computeDirect(K + depth * T.transpose() * bodies * T);
+	// A body's extent along any direction is at least its smallest half-length (it holds the inscribed sphere), so the
+	// bound depth / w^2 cannot act where k >= depth / smallest^2: the support extents are only needed on flat parts.
+	double smallest = body1.shape->halfLengths.minCoeff();
+	if (body2) smallest = std::min(smallest, body2->shape->halfLengths.minCoeff());
+	double k[2], width[2];
+	for (int i = 0; i < 2; ++i) {
+		const Vec2 v = principal.eigenvectors().col(i);
+		k[i]         = std::max(0.0, v.dot(K * v));
+		width[i]     = std::numeric_limits<double>::infinity();
+		if (k[i] * smallest * smallest >= depth) continue;
+		const Vec3 direction = T * v;
+		width[i]             = extentAlong(*body1.shape, body1.orientation, direction);
+		if (body2) width[i] = std::min(width[i], extentAlong(*body2->shape, body2->orientation, direction));
+	}
+	HertzRadii r    = ellipticalHertz(k[0], k[1], depth, width[0], width[1]);
+	r.forceRadius   = std::max(r.forceRadius, minRadius);
+	r.contactRadius = std::max(r.contactRadius, minRadius);
+	return r;
 }
 
 Mat3 globalCurvature(const ShapeParams& s, const Pose& p, const Vec3& globalPoint)

@@ -2,6 +2,7 @@
 // plus planes, triangles, boxes and spheres. Needs only Eigen; YADE adapters are thin wrappers around these functions.
 // All points and normals are global unless a name says local.
 #pragma once
+#include "HertzContact.hpp"
 #include "SuperellipsoidGeometry.hpp"
 
 namespace sqmath {
@@ -27,7 +28,7 @@ struct PairWarmStart {
 struct ContactPoint {
 	bool   overlapping { false }; // depth > 0
 	bool   converged { true };    // false: Newton did not converge, or a centre is inside the other body (then overlapping
-	                              // is true); the other fields are then not to be used (see centreLineContact)
+	                              // is true); the other fields are then not to be used (see separatingAxisContact)
 	int    iterations { 0 };      // Newton iterations spent (both sub-problems)
 	Vec3   point1 { 0, 0, 0 };    // deepest point of body 1 (on its surface, inside body 2 when overlapping)
 	Vec3   point2 { 0, 0, 0 };    // deepest point of body 2
@@ -41,12 +42,31 @@ struct ContactPoint {
 // test on the oriented bounding boxes). `margin` (m) enlarges both shapes.
 bool mayOverlap(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, double margin = 0, const Vec3& hintAxis = Vec3::Zero());
 
-// Two super-ellipsoids. Warm-starts from `warm` when valid (and updates it), else starts from the centre line.
+// Two super-ellipsoids. Warm-starts from `warm` when valid (and updates it), else starts from the centre line. A start
+// that fails is retried from other points before `converged` is set false: the support points along the centre line
+// and along `hintAxis` (e.g. the previous step's normal, from body 1 towards body 2; zero when none) and the box-grid
+// points of each body nearest the other. Warm-started solves that succeed cost nothing more.
 ContactPoint superellipsoidPair(
-        const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, PairWarmStart& warm, const SolverSettings& settings = {});
+        const ShapeParams&    s1,
+        const Pose&           p1,
+        const ShapeParams&    s2,
+        const Pose&           p2,
+        PairWarmStart&        warm,
+        const SolverSettings& settings = {},
+        const Vec3&           hintAxis = Vec3::Zero());
 
-// Fallback when superellipsoidPair does not converge (or a centre is inside the other body): the overlap of the two
-// surfaces along the centre line, normal along it. Always finite, bounded by the bodies' sizes; `converged` stays true.
+// Fallback when superellipsoidPair does not converge (or a centre is inside the other body): the separating-axis
+// overlap. Over the candidate axes (centre line, `hintAxis` when non-zero, e.g. the previous normal, the principal axes
+// of both bodies and their cross products) the one along which the support extents overlap least: depth = that
+// overlap, normal = that axis (from body 1 towards body 2). Never a gap when the bodies overlap (no axis separates
+// overlapping convex bodies), a gap only when that axis really separates them; always finite, bounded by the bodies'
+// sizes. contactPoint = the least-squares fit of the middles of the common extents along all candidate axes, the
+// narrowest weighing most (in the overlap, not on a centre line that misses it); point1, point2 = contactPoint +-
+// depth/2 normal (not on the surfaces). `converged` stays true, iterations 0.
+ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& hintAxis = Vec3::Zero());
+
+// Former fallback (the overlap along the centre line, which reports a gap when long bodies cross end to end): now
+// separatingAxisContact without a hint, whose candidate axes include the centre line. Kept for existing callers.
 ContactPoint centreLineContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2);
 
 // A super-ellipsoid (body 2) against the plane through planePoint with unit normal planeNormal, the half-space behind
@@ -56,17 +76,30 @@ ContactPoint superellipsoidPlane(const ShapeParams& s, const Pose& p, const Vec3
 
 // A super-ellipsoid (body 2) against the triangle v0 v1 v2 (body 1, two-sided, zero thickness): face, edge and vertex
 // contacts. normal points from the triangle towards the particle. Bit i of coplanarEdges marks edge (v_i, v_{i+1}) as
-// shared with a coplanar neighbour: a particle whose deepest point towards the plane lies beyond such an edge is the
-// neighbour's contact, so none is returned here (one flat contact is not counted twice across a split rectangle).
+// shared with a coplanar neighbour: of the facets of a flat region (a split rectangle) only the one holding the deepest
+// point of the merged face returns the contact, with that point's depth; the others return none (not overlapping).
+// Exact for convex merged faces whose facets' angles at the ends of each shared edge are at most 90 degrees.
 ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const Vec3& v0, const Vec3& v1, const Vec3& v2, unsigned coplanarEdges = 0);
 
-// A super-ellipsoid (body 2) against a solid box (body 1) with given centre, orientation and half-extents.
+// A super-ellipsoid (body 2) against a solid box (body 1) with given centre, orientation and half-extents, from the box
+// point deepest in the particle as for a triangle: a face contact is exactly the plane contact of that face; at edges
+// and corners point1 = that box point, normal = the particle's level-set normal there (from the box towards the
+// particle), and no contact across the gap beyond them. Particle centre inside the box: the least-penetrated face's plane.
 ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& boxCentre, const Quat& boxOrientation, const Vec3& boxHalfExtents);
 
-// Equivalent Hertz radius (m) of two surfaces touching at the contact, from their curvature tensors (global, 1/m):
-// R = 1 / sqrt(k_a k_b) with k_a, k_b the principal relative curvatures, clamped to [minRadius, maxRadius].
-// A flat surface is passed as Mat3::Zero().
-double hertzRadius(const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double minRadius, double maxRadius);
+// A shape placed for the flat-face bound of the Hertz radii (its orientation is what matters).
+struct PlacedShape {
+	const ShapeParams* shape;
+	Quat               orientation;
+};
+
+// Radii of Hertz's elliptical contact (HertzContact.hpp) between two surfaces touching with unit `normal` at overlap
+// `depth`, from their curvature tensors (global, 1/m; a flat surface is Mat3::Zero()): principal relative curvatures
+// in the tangent plane, each bounded below by depth / w^2 with w the half-width of the narrower of `bodies` along that
+// principal direction (support extent; a contact cannot be wider than the bodies, which keeps flat faces finite:
+// pass the particles, not flat boundaries), and both radii at least minRadius (sharp edges of blocky shapes).
+HertzRadii contactHertzRadii(const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double depth, double minRadius, const PlacedShape& body1,
+                             const PlacedShape* body2 = nullptr);
 
 // Curvature tensor in global coordinates at a global surface point of a placed shape.
 Mat3 globalCurvature(const ShapeParams& s, const Pose& p, const Vec3& globalPoint);

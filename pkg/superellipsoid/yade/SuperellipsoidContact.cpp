@@ -33,7 +33,7 @@ Vector3r SuperellipsoidGeom::rotateTangential(const Vector3r& v) const
 	return rotated - rotated.dot(normal) * normal; // remove round-off out of the contact plane
 }
 
-void SuperellipsoidGeom::update(const sqmath::ContactPoint& contact, const State& s1, const State& s2, Real dt, Real effectiveRadius, bool isNew)
+void SuperellipsoidGeom::update(const sqmath::ContactPoint& contact, const State& s1, const State& s2, Real dt, const sqmath::HertzRadii& radii, bool isNew)
 {
 	const Vector3r newNormal = toYade(contact.normal);
 	const Vector3r meanNormal = normal + newNormal; // vanishes when the normal flips (a wall crossed): twist about the new one
@@ -52,7 +52,8 @@ void SuperellipsoidGeom::update(const sqmath::ContactPoint& contact, const State
 	relativeAngularVelocity  = s2.angVel - s1.angVel;
 	const Vector3r tangentialVelocity = relativeVelocity - relativeVelocity.dot(normal) * normal;
 	shearIncrement           = tangentialVelocity * dt;
-	hertzRadius              = effectiveRadius;
+	hertzRadius              = radii.forceRadius;
+	contactRadius            = radii.contactRadius;
 	iterations               = contact.iterations;
 }
 
@@ -103,9 +104,11 @@ void SolverCounters::reset() { std::fill(perThread.begin(), perThread.end(), Per
 
 sqmath::SolverSettings Ig2_Superellipsoid_Base::settings() const { return { relativeTolerance, maxIterations }; }
 
-Real Ig2_Superellipsoid_Base::hertzRadiusFor(const sqmath::Mat3& k1, const sqmath::Mat3& k2, const Vector3r& normal, Real sizeScale) const
+sqmath::HertzRadii Ig2_Superellipsoid_Base::hertzRadiiFor(
+        const sqmath::Mat3& k1, const sqmath::Mat3& k2, const sqmath::ContactPoint& contact, Real sizeScale, const sqmath::PlacedShape& body1,
+        const sqmath::PlacedShape* body2) const
 {
-	return sqmath::hertzRadius(k1, k2, toMath(normal), minHertzRadiusFactor * sizeScale, maxHertzRadiusFactor * sizeScale);
+	return sqmath::contactHertzRadii(k1, k2, contact.normal, contact.depth, minHertzRadiusFactor * sizeScale, body1, body2);
 }
 
 void Ig2_Superellipsoid_Base::record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2)
@@ -113,16 +116,16 @@ void Ig2_Superellipsoid_Base::record(const sqmath::ContactPoint& contact, Body::
 	counters.record(contact.iterations, contact.converged);
 	if (!contact.converged && !failureLogged.exchange(true))
 		LOG_WARN(getClassName() << ": deepest-point Newton did not converge for bodies " << id1 << " and " << id2 << " at iteration "
-		                        << scene->iter << " (the centre-line overlap is used for that step); further failures are only counted, see stats().");
+		                        << scene->iter << " (the smallest separating-axis overlap is used for that step); further failures are only counted, see stats().");
 }
 
 bool Ig2_Superellipsoid_Base::store(
-        const sqmath::ContactPoint& contact, const State& s1, const State& s2, Real effectiveRadius, bool force, const shared_ptr<Interaction>& c)
+        const sqmath::ContactPoint& contact, const State& s1, const State& s2, const sqmath::HertzRadii& radii, bool force, const shared_ptr<Interaction>& c)
 {
 	if (!contact.overlapping && !c->isReal() && !force) return false;
 	const bool isNew = !c->geom;
 	if (isNew) c->geom = shared_ptr<SuperellipsoidGeom>(new SuperellipsoidGeom);
-	static_cast<SuperellipsoidGeom&>(*c->geom).update(contact, s1, s2, scene->dt, effectiveRadius, isNew);
+	static_cast<SuperellipsoidGeom&>(*c->geom).update(contact, s1, s2, scene->dt, radii, isNew);
 	return true;
 }
 
@@ -151,7 +154,8 @@ namespace {
 	}
 
 	// Deepest-point solve of two placed super-ellipsoids with the interaction's warm start; a failed solve (or a centre
-	// inside the other body) falls back to the centre-line overlap for this step and restarts Newton cold next step.
+	// inside the other body) falls back to the smallest separating-axis overlap for this step (never a gap when the
+	// bodies overlap) and restarts Newton cold next step.
 	template <class Functor>
 	bool solvePair(
 	        Functor&                       functor,
@@ -169,15 +173,16 @@ namespace {
 		const sqmath::Vec3 previousNormal = c->geom ? toMath(static_cast<const SuperellipsoidGeom&>(*c->geom).normal) : sqmath::Vec3::Zero();
 		if (!force && !c->isReal() && !sqmath::mayOverlap(p1, pose1, p2, pose2, 0, previousNormal)) return false;
 		sqmath::PairWarmStart warm    = warmStartOf(c->geom);
-		sqmath::ContactPoint  contact = sqmath::superellipsoidPair(p1, pose1, p2, pose2, warm, functor.settings());
+		sqmath::ContactPoint  contact = sqmath::superellipsoidPair(p1, pose1, p2, pose2, warm, functor.settings(), previousNormal);
 		functor.record(contact, c->getId1(), c->getId2());
-		if (!contact.converged) contact = sqmath::centreLineContact(p1, pose1, p2, pose2); // counted; bounded fallback
-		Real radius = 0;
+		if (!contact.converged) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
+		sqmath::HertzRadii radii {};
 		if (contact.overlapping) {
-			const sqmath::Mat3 k1 = sphereCurvature1.isZero() ? sqmath::globalCurvature(p1, pose1, contact.point1) : sphereCurvature1;
-			radius                = functor.hertzRadiusFor(k1, sqmath::globalCurvature(p2, pose2, contact.point2), toYade(contact.normal), sizeScale);
+			const sqmath::Mat3        k1 = sphereCurvature1.isZero() ? sqmath::globalCurvature(p1, pose1, contact.point1) : sphereCurvature1;
+			const sqmath::PlacedShape body1 { &p1, pose1.orientation }, body2 { &p2, pose2.orientation };
+			radii = functor.hertzRadiiFor(k1, sqmath::globalCurvature(p2, pose2, contact.point2), contact, sizeScale, body1, &body2);
 		}
-		if (!functor.store(contact, s1, s2, radius, force, c)) {
+		if (!functor.store(contact, s1, s2, radii, force, c)) {
 			// Not touching yet: keep the warm start, and the normal as the next step's candidate separating axis, on
 			// the potential interaction through a geometry without physics.
 			if (!c->geom) c->geom = shared_ptr<SuperellipsoidGeom>(new SuperellipsoidGeom);
@@ -224,7 +229,8 @@ bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
 	contact.point1       = toMath(s1.pos) + r1 * contact.normal;
 	contact.point2       = toMath(s2.pos + shift2) - r2 * contact.normal;
 	contact.contactPoint = 0.5 * (contact.point1 + contact.point2);
-	return store(contact, s1, s2, r1 * r2 / (r1 + r2), force, c);
+	const Real radius = r1 * r2 / (r1 + r2);
+	return store(contact, s1, s2, { radius, radius, 1 }, force, c);
 }
 
 /* Boundaries: analytic, body 1 is flat (zero curvature) */
@@ -250,8 +256,9 @@ namespace {
 	        bool force, const shared_ptr<Interaction>& c)
 	{
 		if (!contact.overlapping && !c->isReal() && !force) return false;
-		const Real radius = functor.hertzRadiusFor(sqmath::Mat3::Zero(), particle.curvatureAt(pose, contact.point2), toYade(contact.normal), particle.boundingRadius);
-		return functor.store(contact, s1, s2, radius, force, c);
+		const sqmath::HertzRadii radii = functor.hertzRadiiFor(
+		        sqmath::Mat3::Zero(), particle.curvatureAt(pose, contact.point2), contact, particle.boundingRadius, { &particle.params, pose.orientation });
+		return functor.store(contact, s1, s2, radii, force, c);
 	}
 
 	template <class Functor>

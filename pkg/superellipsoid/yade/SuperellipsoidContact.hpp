@@ -23,7 +23,7 @@ public:
 	Vector3r    rotateTangential(const Vector3r& v) const;
 
 	// Updates the geometry from a solved contact; relative velocities use the true branch vectors.
-	void update(const sqmath::ContactPoint& contact, const State& state1, const State& state2, Real dt, Real effectiveRadius, bool isNew);
+	void update(const sqmath::ContactPoint& contact, const State& state1, const State& state2, Real dt, const sqmath::HertzRadii& radii, bool isNew);
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(SuperellipsoidGeom, IGeom,
@@ -40,7 +40,8 @@ public:
 		((Vector3r, shearIncrement, Vector3r::Zero(), , "Tangential relative displacement of body 2 with respect to body 1 at the contact point during the last step [m]."))
 		((Vector3r, relativeVelocity, Vector3r::Zero(), , "Velocity of body 2's material point at the contact relative to body 1's [m/s]."))
 		((Vector3r, relativeAngularVelocity, Vector3r::Zero(), , "Angular velocity of body 2 minus that of body 1 [rad/s]."))
-		((Real, hertzRadius, 0, , "Equivalent Hertz radius from the principal curvatures of both surfaces at the contact [m] (see :yref:`Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom`)."))
+		((Real, hertzRadius, 0, , "Equivalent Hertz radius R* [m] of the normal force F = 4/3 E* sqrt(R*) depth^1.5, from Hertz's elliptical solution for the principal curvatures of both surfaces at the contact (see :yref:`Ig2_Superellipsoid_Base`)."))
+		((Real, contactRadius, 0, , "Radius [m] such that the contact ellipse's semi-axes give a b = contactRadius * depth (Hertz's elliptical solution); the shear stiffness is 8 G* sqrt(a b)."))
 		((int, iterations, 0, , "Newton iterations spent on this contact in the last step (0 for analytic boundaries)."))
 		((bool, warmValid, false, , "Whether the warm-start points below hold a previous solution."))
 		((Vector3r, warmLocal1, Vector3r::Zero(), , "Warm start: body 1's deepest point in its local frame [m]."))
@@ -73,10 +74,11 @@ private:
 // Common settings, Hertz radius bounds and statistics of the super-ellipsoid geometry functors.
 class Ig2_Superellipsoid_Base : public IGeomFunctor {
 public:
-	Real hertzRadiusFor(const sqmath::Mat3& curvature1, const sqmath::Mat3& curvature2, const Vector3r& normal, Real sizeScale) const;
+	sqmath::HertzRadii hertzRadiiFor(const sqmath::Mat3& curvature1, const sqmath::Mat3& curvature2, const sqmath::ContactPoint& contact, Real sizeScale,
+	                                 const sqmath::PlacedShape& body1, const sqmath::PlacedShape* body2 = nullptr) const;
 	sqmath::SolverSettings settings() const;
 	// Stores a solved contact in the interaction; returns what IGeomFunctor::go must return.
-	bool store(const sqmath::ContactPoint& contact, const State& s1, const State& s2, Real effectiveRadius, bool force, const shared_ptr<Interaction>& c);
+	bool store(const sqmath::ContactPoint& contact, const State& s1, const State& s2, const sqmath::HertzRadii& radii, bool force, const shared_ptr<Interaction>& c);
 	// Counts a Newton solve; logs the first failure only.
 	void record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2);
 	SolverCounters          counters;
@@ -84,15 +86,18 @@ public:
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Superellipsoid_Base, IGeomFunctor,
-		"Base of the :yref:`SuperellipsoidGeom` functors. The equivalent Hertz radius is :math:`R = 1/\\sqrt{k_a k_b}` with "
-		":math:`k_a, k_b` the principal relative curvatures (sum of both surfaces' curvature tensors in the contact plane); "
-		"it is exact for spheres and for axisymmetric contacts and ignores the ellipticity correction of Hertz's elliptical "
-		"contact. It is clamped to [minHertzRadiusFactor, maxHertzRadiusFactor] times the smaller particle's bounding radius, "
-		"since a flat face (large shape indices) has zero curvature.",
+		"Base of the :yref:`SuperellipsoidGeom` functors. The Hertz radii come from Hertz's elliptical solution (Johnson 1985, "
+		"4.2) for the principal relative curvatures :math:`k_1, k_2` (eigenvalues of the sum of both surfaces' curvature "
+		"tensors in the contact plane): :yref:`hertzRadius<SuperellipsoidGeom.hertzRadius>` makes the normal force exact, "
+		":yref:`contactRadius<SuperellipsoidGeom.contactRadius>` the contact ellipse's area; for spheres both are "
+		":math:`1/k`. Flat faces (large shape indices: zero curvature) are bounded by the rule that a contact cannot be wider "
+		"than the bodies: along each principal direction :math:`k \\geq \\delta / w^2`, with :math:`w` the particles' "
+		"smaller half-width in that direction, which makes a flat face a contact linear in the overlap, "
+		":math:`F = 4/3 E^* \\sqrt{w_1 w_2} \\delta`, the scaling of a flat punch. Both radii are at least "
+		"minHertzRadiusFactor times the smaller particle's bounding radius (sharp edges).",
 		((Real, relativeTolerance, 1e-6, , "Newton stops when its step is below relativeTolerance * min(a, b, c) of the smaller body [-]."))
 		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve."))
-		((Real, minHertzRadiusFactor, 0.01, , "Lower bound of the Hertz radius, relative to the smaller particle's bounding radius [-]."))
-		((Real, maxHertzRadiusFactor, 2.0, , "Upper bound of the Hertz radius, relative to the smaller particle's bounding radius [-].")),
+		((Real, minHertzRadiusFactor, 0.01, , "Lower bound of the Hertz radii, relative to the smaller particle's bounding radius [-].")),
 		/*ctor*/,
 		.def("stats", &Ig2_Superellipsoid_Base::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures.")
 		.def("resetStats", &Ig2_Superellipsoid_Base::resetStats, "Zero the Newton statistics.")
@@ -121,9 +126,11 @@ public:
 		"Contact of two :yref:`Superellipsoid` bodies by the deepest-point method (You & Zhao 2018): the deepest point of each "
 		"body inside the other minimises the other's potential on its surface (Lagrange multiplier, Newton-Raphson), "
 		"warm-started from the previous step. Far pairs are rejected by bounding spheres and a separating-axis test first. "
-		"A solve that does not converge, or a pair so deep that a centre is inside the other body, is counted in "
-		":yref:`stats<Ig2_Superellipsoid_Base.stats>` (failures) and uses the overlap along the centre line for that step, "
-		"which is always finite and pushes the bodies apart.");
+		"A cold start that fails is retried from other starts (support points along the centre line and the previous normal, "
+		"the surface points deepest in the other body). A solve that still does not converge, or a pair so deep that a "
+		"centre is inside the other body, is counted in :yref:`stats<Ig2_Superellipsoid_Base.stats>` (failures) and uses for "
+		"that step the smallest support-function overlap over several axes (centre line, previous normal, both bodies' axes "
+		"and their cross products), which is finite, never a gap while the bodies overlap, and pushes them apart.");
 	// clang-format on
 	FUNCTOR2D(Superellipsoid, Superellipsoid);
 	DEFINE_FUNCTOR_ORDER_2D(Superellipsoid, Superellipsoid);
@@ -178,8 +185,9 @@ public:
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
 		"Contact of a :yref:`Box` (body 1, e.g. from ``utils.box`` or ``utils.aabbWalls``) with a :yref:`Superellipsoid` "
-		"(body 2), through the box face of least penetration; box edges and corners act as the faces' planes, which is exact "
-		"for large flat boxes such as container walls.");
+		"(body 2), from the box point deepest in the particle: on a face exactly the plane contact of that face, at edges and "
+		"corners the exact overlap, and no contact across the gap beyond an edge or corner. A particle whose centre is "
+		"inside the box uses the least-penetrated face's plane.");
 	// clang-format on
 	FUNCTOR2D(Box, Superellipsoid);
 	DEFINE_FUNCTOR_ORDER_2D(Box, Superellipsoid);

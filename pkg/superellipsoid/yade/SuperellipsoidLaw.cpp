@@ -107,7 +107,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 	k.depth                   = geom.penetrationDepth;
 	k.normal                  = toMath(geom.normal);
 	k.hertzRadius             = geom.hertzRadius;
-	k.contactRadius           = geom.hertzRadius;
+	k.contactRadius           = geom.contactRadius;
 	const Body& carrier1 = massCarrier(b1, scene);
 	const Body& carrier2 = massCarrier(b2, scene);
 	k.effectiveMass           = effectiveMass(carrier1, carrier2);
