@@ -107,3 +107,19 @@ TEST(Law, ParallelContactsShareOneDashpot)
 	const double elastic = 1e4 * 1e-4, dashpot = unshared - elastic;
 	EXPECT_NEAR(shared - elastic, dashpot / std::sqrt(5.0), 1e-12);
 }
+
+TEST(Law, ZeroStiffnessGivesNoForceAndNoNaN)
+{
+	// a contact stored with zero Hertz radii (no curvature scale) has zero stiffness: no force, never NaN
+	ContactParameters p = hertz(0.5);
+	ContactKinematics k = approaching(1e-6, 1);
+	k.hertzRadius = k.contactRadius = 0;
+	for (double parallel : { 0.0, 1e4 }) {
+		k.parallelStiffness = parallel;
+		ContactHistory      h { Vec3(1e-3, 0, 0), Vec3::Zero() };
+		k.relativeVelocity  = Vec3(0.1, 0, -1);
+		const ContactForces f = contactForces(p, k, h);
+		EXPECT_TRUE(f.normalForce.allFinite() && f.shearForce.allFinite()) << parallel;
+		EXPECT_EQ(f.normalForce.norm(), 0);
+	}
+}

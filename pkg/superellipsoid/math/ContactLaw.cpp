@@ -86,7 +86,7 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	const double      vn    = k.relativeVelocity.dot(k.normal); // < 0 when approaching
 	const Vec3        vs    = k.relativeVelocity - vn * k.normal;
 	// Parallel dashpots 2 beta k_i sqrt(m / K) add up to 2 beta sqrt(m K), the damping of the group's stiffness K = sum k_i.
-	const double      mass  = k.effectiveMass * s.kn / (s.kn + k.parallelStiffness);
+	const double      mass  = k.parallelStiffness > 0 ? k.effectiveMass * s.kn / (s.kn + k.parallelStiffness) : k.effectiveMass;
 	const double      cn    = 2 * p.dampingNormal * std::sqrt(mass * s.kn);
 	const double      cs    = 2 * p.dampingShear * std::sqrt(mass * s.ks);
 	const double      fn    = std::max(0.0, s.normalForce - cn * vn); // no attraction from the dashpot

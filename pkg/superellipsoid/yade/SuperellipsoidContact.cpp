@@ -177,7 +177,7 @@ namespace {
 		functor.record(contact, c->getId1(), c->getId2());
 		if (!contact.converged) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
 		sqmath::HertzRadii radii {};
-		if (contact.overlapping) {
+		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
 			const sqmath::Mat3        k1 = sphereCurvature1.isZero() ? sqmath::globalCurvature(p1, pose1, contact.point1) : sphereCurvature1;
 			const sqmath::PlacedShape body1 { &p1, pose1.orientation }, body2 { &p2, pose2.orientation };
 			radii = functor.hertzRadiiFor(k1, sqmath::globalCurvature(p2, pose2, contact.point2), contact, sizeScale, body1, &body2);
