@@ -3,7 +3,7 @@ import math
 
 from yade import O
 from yade.minieigenHP import Vector3
-from yade.wrapper import (Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ClumpContactGroups, ForceResetter,
+from yade.wrapper import (Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ContactBookkeeper, ForceResetter,
                           Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_SuperellipsoidGeom,
                           Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
                           Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom,
@@ -27,14 +27,14 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	:param float damping: NewtonIntegrator's numerical (non-viscous) damping [-], 0 for physical runs.
 	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1]; sets the viscous damping of
 	    every contact, between the bodies as a whole (a clump's mass for its members, several member contacts with the
-	    same body sharing one dashpot, see ClumpContactGroups).
+	    same body sharing one dashpot, see ContactBookkeeper).
 	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none).
 	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-].
 	:param int maxIterations: Newton iteration cap.
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step.
-	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ClumpContactGroups, NewtonIntegrator]; the loop is
+	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, NewtonIntegrator]; the loop is
 	    labelled ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
 
 	Every contact, super-ellipsoids and spheres (free or clump members) alike, is a SuperellipsoidGeom handled by one Ip2
@@ -71,7 +71,7 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	                [Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=restitution, rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness)],
 	                [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
 	                label='superellipsoidLoop'),
-	        ClumpContactGroups(),
+	        ContactBookkeeper(),
 	        NewtonIntegrator(gravity=gravity, damping=damping),
 	]
 

@@ -1,13 +1,14 @@
 #include "Conversions.hpp"
 #include "SuperellipsoidLaw.hpp"
 #include <core/InteractionLoop.hpp>
+#include <pkg/common/Facet.hpp>
 #include <core/Scene.hpp>
 #include <superellipsoid/math/ContactLaw.hpp>
 #include <stdexcept>
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ClumpContactGroups));
+YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper));
 
 namespace {
 	void requireRestitution(Real e, const char* name)
@@ -42,6 +43,16 @@ namespace {
 		if (rolling.squaredNorm() == 0) return 0;
 		rolling.normalize();
 		return 1 / (1 / inertiaAboutContact(b1, g.contactPoint, rolling) + 1 / inertiaAboutContact(b2, g.contactPoint, rolling));
+	}
+
+	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
+	// contact crossed their shared edge): same plane, so the tangential history carries over as it is.
+	void inheritCoplanarHistory(const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidPhys& phys)
+	{
+		if (const auto* before = previous.coplanarFacetContact(particle, facet, geom.normal)) {
+			phys.elasticShearForce = before->elasticShearForce;
+			phys.rollingMoment     = before->rollingMoment;
+		}
 	}
 
 	// Mass of the body that moves: a clump member's clump carries the mass.
@@ -111,9 +122,12 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 	const Body& carrier1 = massCarrier(b1, scene);
 	const Body& carrier2 = massCarrier(b2, scene);
 	k.effectiveMass           = effectiveMass(carrier1, carrier2);
+	const bool  isNew    = phys.kn == 0;
+	const PreviousContacts* previous = previousContacts && previousContacts->iter == scene->iter ? previousContacts.get() : nullptr;
 	// The other contacts between the same two bodies at the previous step (this one's kn is 0 when it is new).
-	if (contactGroups && contactGroups->iter == scene->iter && (b1->isClumpMember() || b2->isClumpMember()))
-		k.parallelStiffness = std::max(Real(0), contactGroups->of(carrier1.id, carrier2.id) - phys.kn);
+	if (previous && (b1->isClumpMember() || b2->isClumpMember()))
+		k.parallelStiffness = std::max(Real(0), previous->stiffnessBetween(carrier1.id, carrier2.id) - phys.kn);
+	if (previous && isNew && dynamic_cast<const Facet*>(b1->shape.get())) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
 	k.rollingInertia          = phys.rollingFriction > 0 ? rollingInertia(carrier1, carrier2, geom) : 0;
 	k.relativeVelocity        = toMath(geom.relativeVelocity);
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
@@ -139,20 +153,32 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 	return true;
 }
 
-void ClumpContactGroups::action()
+const PreviousContacts::FacetContact* PreviousContacts::coplanarFacetContact(Body::id_t particle, Body::id_t facet, const Vector3r& normal) const
 {
-	auto groups = boost::make_shared<ContactGroups>(scene->iter + 1);
+	const auto found = facetContacts.find(particle);
+	if (found == facetContacts.end()) return nullptr;
+	for (const FacetContact& c : found->second)
+		if (c.facet != facet && c.normal.dot(normal) > 1 - 1e-9) return &c;
+	return nullptr;
+}
+
+void ContactBookkeeper::action()
+{
+	auto record = boost::make_shared<PreviousContacts>(scene->iter + 1);
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;
+		const auto* phys = dynamic_cast<const SuperellipsoidPhys*>(I->phys.get());
+		if (!phys) continue;
 		const shared_ptr<Body>& b1 = Body::byId(I->getId1(), scene);
 		const shared_ptr<Body>& b2 = Body::byId(I->getId2(), scene);
-		if (!b1->isClumpMember() && !b2->isClumpMember()) continue;
-		if (const auto* phys = dynamic_cast<const SuperellipsoidPhys*>(I->phys.get())) groups->add(massCarrier(b1, scene).id, massCarrier(b2, scene).id, phys->kn);
+		if (b1->isClumpMember() || b2->isClumpMember()) record->addStiffness(massCarrier(b1, scene).id, massCarrier(b2, scene).id, phys->kn);
+		if (dynamic_cast<const Facet*>(b1->shape.get()))
+			record->addFacetContact(b2->id, { b1->id, static_cast<const SuperellipsoidGeom&>(*I->geom).normal, phys->elasticShearForce, phys->rollingMoment });
 	}
 	for (const auto& engine : scene->engines)
 		if (const auto* loop = dynamic_cast<const InteractionLoop*>(engine.get()))
 			for (const auto& law : loop->lawDispatcher->functors)
-				if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get())) ours->contactGroups = groups;
+				if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get())) ours->previousContacts = record;
 }
 
 } // namespace yade

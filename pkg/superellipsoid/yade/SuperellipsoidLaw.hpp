@@ -7,6 +7,7 @@
 #include <core/GlobalEngine.hpp>
 #include <pkg/dem/FrictPhys.hpp>
 #include <unordered_map>
+#include <vector>
 
 namespace yade {
 
@@ -61,31 +62,41 @@ public:
 };
 REGISTER_SERIALIZABLE(Ip2_FrictMat_FrictMat_SuperellipsoidPhys);
 
-// Normal stiffness [N/m] summed over the contacts between each two bodies (a clump counted as one body), at one step.
-class ContactGroups {
+// What the law of one step needs to know about the other contacts of the previous step: the normal stiffness [N/m]
+// summed over the contacts between each two bodies (a clump counted as one body), and each particle's contacts with
+// facets (shear history handed over when a flat contact passes to a coplanar neighbour facet).
+class PreviousContacts {
 public:
-	explicit ContactGroups(long iter)
+	struct FacetContact {
+		Body::id_t facet;
+		Vector3r   normal, elasticShearForce, rollingMoment;
+	};
+	explicit PreviousContacts(long iter)
 	        : iter(iter)
 	{
 	}
-	void add(Body::id_t body1, Body::id_t body2, Real kn) { stiffness[key(body1, body2)] += kn; }
-	Real of(Body::id_t body1, Body::id_t body2) const
+	void addStiffness(Body::id_t body1, Body::id_t body2, Real kn) { stiffness[key(body1, body2)] += kn; }
+	Real stiffnessBetween(Body::id_t body1, Body::id_t body2) const
 	{
 		const auto found = stiffness.find(key(body1, body2));
 		return found == stiffness.end() ? 0 : found->second;
 	}
-	const long iter; // the step whose interaction loop uses the sums (they are made after the previous step's loop)
+	void addFacetContact(Body::id_t particle, const FacetContact& contact) { facetContacts[particle].push_back(contact); }
+	// The particle's previous contact with another facet in the plane of `normal`, or null.
+	const FacetContact* coplanarFacetContact(Body::id_t particle, Body::id_t facet, const Vector3r& normal) const;
+	const long iter; // the step whose interaction loop uses this record (made after the previous step's loop)
 
 private:
 	static uint64_t key(Body::id_t a, Body::id_t b) { return uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b)); }
-	std::unordered_map<uint64_t, Real> stiffness;
+	std::unordered_map<uint64_t, Real>                               stiffness;
+	std::unordered_map<Body::id_t, std::vector<FacetContact>> facetContacts;
 };
 
 class Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin : public LawFunctor {
 public:
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
-	// Published by ClumpContactGroups after each interaction loop, for the next; read-only during the loop.
-	shared_ptr<const ContactGroups> contactGroups;
+	// Published by ContactBookkeeper after each interaction loop, for the next; read-only during the loop.
+	shared_ptr<const PreviousContacts> previousContacts;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
@@ -93,8 +104,9 @@ public:
 		"linear spring-dashpot per :yref:`SuperellipsoidPhys.linear`, viscous damping c = 2 beta sqrt(m* k) in both directions, "
 		"Coulomb friction, optional rolling resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`. The mass m* is the reduced mass "
 		"of the two bodies, a clump member's being its clump's; when several contacts join the same two bodies (members of a clump, "
-		"see :yref:`ClumpContactGroups`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
-		"group has the requested restitution. The total force acts at "
+		"see :yref:`ContactBookkeeper`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
+		"group has the requested restitution. A new contact of a particle with a facet takes over the shear history of its "
+		"contact with a coplanar neighbour facet at the previous step (a flat contact crossing a shared edge). The total force acts at "
 		":yref:`SuperellipsoidGeom.contactPoint`: each body receives branch x force as torque, the normal force included. "
 		"Contacts whose overlap vanished are removed.");
 	// clang-format on
@@ -102,20 +114,23 @@ public:
 REGISTER_SERIALIZABLE(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin);
 
 // Contacts of clump members act in parallel when several of them join the same two bodies (a clump lying flat on a wall
-// touches it with several members): their dashpots must together give the requested damping ratio, not each.
-class ClumpContactGroups : public GlobalEngine {
+// touches it with several members): their dashpots must together give the requested damping ratio, not each. A flat
+// contact passing from a facet to its coplanar neighbour is one contact: it keeps its shear history.
+class ContactBookkeeper : public GlobalEngine {
 public:
 	void action() override;
 	// clang-format off
-	YADE_CLASS_BASE_DOC(ClumpContactGroups, GlobalEngine,
-		"Sums, after the :yref:`InteractionLoop`, the normal stiffnesses of the contacts that involve clump members per pair of "
-		"bodies (a clump counted as one body), and hands the sums for the next step to the scene's "
-		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin`, which gives each such contact's dashpot its share of "
-		"the mass, so that the group has the requested restitution (a new contact joins its group at once). "
-		"``superellipsoid.engines()`` places it after the interaction loop. Serial and in the interactions' order, so the result "
-		"does not depend on the number of threads.");
+	YADE_CLASS_BASE_DOC(ContactBookkeeper, GlobalEngine,
+		"Records, after the :yref:`InteractionLoop`, what the next step's "
+		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin` needs from the other contacts, and hands it over: "
+		"(1) the normal stiffnesses of the contacts that involve clump members summed per pair of bodies (a clump counted as "
+		"one body), from which each such contact's dashpot takes its share of the mass, so that the group has the requested "
+		"restitution (a new contact joins its group at once); (2) each particle's contacts with facets, so that a new facet "
+		"contact in the plane of the previous one (a flat contact crossing the edge shared by two coplanar facets) keeps its "
+		"shear force and rolling moment. ``superellipsoid.engines()`` places it after the interaction loop. Serial and in "
+		"the interactions' order, so the result does not depend on the number of threads.");
 	// clang-format on
 };
-REGISTER_SERIALIZABLE(ClumpContactGroups);
+REGISTER_SERIALIZABLE(ContactBookkeeper);
 
 } // namespace yade
