@@ -97,7 +97,8 @@ bool centreInside(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, 
 // Smallest psi2 over a dense sample of body 1's surface: the rays through an n x n grid on each face of its bounding
 // box, projected onto the surface. Negative when the bodies overlap (that point of body 1 is strictly inside body 2).
 // An independent check of the solver: no Newton, no support functions.
-double sampledMinPotential(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, int n)
+// Smallest value of f over an (n+1) x (n+1) grid on each face of the cube [-1, 1]^3.
+template <class F> double minOverCubeSurface(int n, const F& f)
 {
 	double best = std::numeric_limits<double>::infinity();
 	for (int axis = 0; axis < 3; ++axis)
@@ -108,9 +109,14 @@ double sampledMinPotential(const ShapeParams& s1, const Pose& p1, const ShapePar
 					u[axis]           = side;
 					u[(axis + 1) % 3] = -1 + 2.0 * i / n;
 					u[(axis + 2) % 3] = -1 + 2.0 * j / n;
-					best              = std::min(best, psiAt(s2, p2, surfaceAlong(s1, p1, u.cwiseProduct(s1.halfLengths))));
+					best              = std::min(best, f(u));
 				}
 	return best;
+}
+
+double sampledMinPotential(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, int n)
+{
+	return minOverCubeSurface(n, [&](const Vec3& u) { return psiAt(s2, p2, surfaceAlong(s1, p1, u.cwiseProduct(s1.halfLengths))); });
 }
 
 // Blocky rods (half-lengths 1, 0.2, 0.2) crossed near contact, found by a randomised search over poses near contact:
@@ -774,18 +780,7 @@ namespace {
 // Smallest psi of the particle over a grid of the box surface (n x n per face): negative when they overlap.
 double sampledMinOverBox(const ShapeParams& q, const Pose& p, const Vec3& centre, const Quat& orientation, const Vec3& half, int n)
 {
-	double best = std::numeric_limits<double>::infinity();
-	for (int axis = 0; axis < 3; ++axis)
-		for (const double side : { -1.0, 1.0 })
-			for (int i = 0; i <= n; ++i)
-				for (int j = 0; j <= n; ++j) {
-					Vec3 u;
-					u[axis]           = side;
-					u[(axis + 1) % 3] = -1 + 2.0 * i / n;
-					u[(axis + 2) % 3] = -1 + 2.0 * j / n;
-					best              = std::min(best, psiAt(q, p, centre + orientation * u.cwiseProduct(half)));
-				}
-	return best;
+	return minOverCubeSurface(n, [&](const Vec3& u) { return psiAt(q, p, centre + orientation * u.cwiseProduct(half)); });
 }
 } // namespace
 

@@ -44,9 +44,10 @@ public:
 	FUNCTOR2D(FrictMat, FrictMat);
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_FrictMat_FrictMat_SuperellipsoidPhys, IPhysFunctor,
-		"Makes :yref:`SuperellipsoidPhys` for :yref:`SuperellipsoidGeom` contacts between :yref:`FrictMat` materials. "
-		"Any other contact (sphere-sphere, clump members, sphere-wall) is passed to :yref:`sphereFunctor<Ip2_FrictMat_FrictMat_SuperellipsoidPhys.sphereFunctor>`, "
-		"so one scene can mix super-ellipsoids, multi-sphere clumps and spheres with the same materials. "
+		"Makes :yref:`SuperellipsoidPhys` for :yref:`SuperellipsoidGeom` contacts between :yref:`FrictMat` materials: with "
+		"``superellipsoid.engines()`` every contact, super-ellipsoids, spheres and clump members alike. A contact of another "
+		"geometry (e.g. YADE's own ScGeom functors added by hand) is passed to "
+		":yref:`sphereFunctor<Ip2_FrictMat_FrictMat_SuperellipsoidPhys.sphereFunctor>`. "
 		"Damping ratios come from the coefficient of restitution: for Hertz-Mindlin by the fit of Thornton et al. (2013), "
 		"as YADE's :yref:`Ip2_FrictMat_FrictMat_MindlinPhys`, for the linear model exactly.",
 		((Real, restitution, 0.5, , "Normal coefficient of restitution e_n in (0, 1] [-]."))
@@ -56,7 +57,7 @@ public:
 		((Real, shearStiffnessRatio, 0.5, , "ks/kn of the linear model [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (elastic-plastic spring-dashpot of Ai et al. 2011, model C: k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n); 0 disables it."))
 		((Real, rollingDamping, 0.3, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
-		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (typically :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution); None: such contacts are an error."))
+		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (e.g. :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution for YADE's ScGeom functors); None (as in ``engines()``): such contacts are an error."))
 	);
 	// clang-format on
 };
