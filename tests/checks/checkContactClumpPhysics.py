@@ -10,7 +10,9 @@
 #     the largest for N = 17 flat), printed as the README's time-step table; with restitution 1 no energy is gained
 #     (KE after / KE before <= 1 + 1e-3); the linear law at its own criticalTimeStep() also (it used to give e = 25).
 # (c) a clump member against a Box face and against a Wall gets the same force (same Hertz radius, YADE's Box-Sphere
-#     functor halved it).
+#     functor halved it);
+# bad input (negative or NaN stiffness, linear without stiffness, restitution 0 or > 1, a time-step fraction outside
+# (0, 0.5], a non-positive or infinite impact velocity, the old keyword `safety`) is refused with a clear error.
 #   YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkContactClumpPhysics.py
 O.reset()
 
@@ -66,6 +68,32 @@ def _clumpPhysicsCheck():
 		e, gain, dt = rebound(model, 'flat', restitution=1, linear=True, normalStiffness=1e7)
 		print("linear law, %s: dt %.3g s, e = %.4f, KE ratio %.5f" % (model, dt, e, gain))
 		check(gain <= 1 + 1e-3, "linear law, %s: energy gained at criticalTimeStep() (KE ratio %.5f)" % (model, gain))
+
+	# bad input: a clear error, nothing changed
+	O.reset()
+	O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+	body('se', 'flat')
+	for options in (dict(normalStiffness=-1e7), dict(normalStiffness=float('nan')), dict(linear=True), dict(restitution=0), dict(restitution=1.5)):
+		try:
+			engines(**options)
+		except ValueError as error:
+			print("engines(%s) refused: %s" % (options, error))
+		else:
+			check(False, "engines(%s) was accepted" % options)
+	O.engines = engines()
+	for options in (dict(fraction=0), dict(fraction=0.7), dict(fraction=float('nan')), dict(impactVelocity=-1), dict(impactVelocity=float('inf'))):
+		try:
+			criticalTimeStep(**options)
+		except ValueError as error:
+			print("criticalTimeStep(%s) refused: %s" % (options, error))
+		else:
+			check(False, "criticalTimeStep(%s) was accepted" % options)
+	try:
+		criticalTimeStep(safety=0.2)  # the old keyword: its meaning changed, so it must not pass silently
+	except TypeError:
+		pass
+	else:
+		check(False, "criticalTimeStep(safety=...) was accepted")
 
 	# (c) the same clump member pressed into a Box face and a Wall: same force
 	forces = []
