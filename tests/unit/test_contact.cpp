@@ -983,3 +983,28 @@ TEST(Hertz, FlatFacesAreBoundedByTheBodysWidth)
 	const HertzRadii  expected = ellipticalHertz(1e-4 / 0.0025, 1e-4 / 0.0025, 1e-4, 1e300, 1e300);
 	EXPECT_NEAR(both.forceRadius / expected.forceRadius, 1, 1e-9);
 }
+
+TEST(Hertz, EllipsoidPairsOfAspectOneToFiveMatchTheEllipticalSolution)
+{
+	// two identical prolate ellipsoids (a, b, b) touching side by side at their equators, parallel or crossed at
+	// 90 degrees: the radii from the surfaces' curvature tensors equal Hertz's elliptical solution for the analytic
+	// principal relative curvatures (parallel: 2 b/a^2 and 2/b; crossed: b/a^2 + 1/b in both directions)
+	const double b = 0.01, depth = 1e-5;
+	for (double aspect : { 1.0, 2.0, 3.0, 5.0 }) {
+		const double      a = aspect * b;
+		const ShapeParams e = shape(a, b, b, 2, 2);
+		const Vec3        n = Vec3::UnitZ();
+		const Pose        lower = pose(Vec3(0, 0, -b)), parallel = pose(Vec3(0, 0, b));
+		const Pose        crossed = pose(Vec3(0, 0, b), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ())));
+		const Mat3        K1 = globalCurvature(e, lower, Vec3::Zero());
+		for (const bool cross : { false, true }) {
+			const Pose&       upper = cross ? crossed : parallel;
+			const PlacedShape body1 { &e, lower.orientation }, body2 { &e, upper.orientation };
+			const HertzRadii  got = contactHertzRadii(K1, globalCurvature(e, upper, Vec3::Zero()), n, depth, 1e-9, body1, &body2);
+			const HertzRadii  expected = cross ? ellipticalHertz(b / (a * a) + 1 / b, b / (a * a) + 1 / b, depth, 1e300, 1e300)
+			                                   : ellipticalHertz(2 * b / (a * a), 2 / b, depth, 1e300, 1e300);
+			EXPECT_NEAR(got.forceRadius / expected.forceRadius, 1, 1e-9) << aspect << (cross ? " crossed" : " parallel");
+			EXPECT_NEAR(got.contactRadius / expected.contactRadius, 1, 1e-9) << aspect << (cross ? " crossed" : " parallel");
+		}
+	}
+}
