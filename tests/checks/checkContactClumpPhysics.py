@@ -73,21 +73,19 @@ def _clumpPhysicsCheck():
 	O.reset()
 	O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
 	body('se', 'flat')
-	for options in (dict(normalStiffness=-1e7), dict(normalStiffness=float('nan')), dict(linear=True), dict(restitution=0), dict(restitution=1.5)):
+	def refused(function, options):
 		try:
-			engines(**options)
+			function(**options)
 		except ValueError as error:
-			print("engines(%s) refused: %s" % (options, error))
+			print("%s(%s) refused: %s" % (function.__name__, options, error))
 		else:
-			check(False, "engines(%s) was accepted" % options)
+			check(False, "%s(%s) was accepted" % (function.__name__, options))
+
+	for options in (dict(normalStiffness=-1e7), dict(normalStiffness=float('nan')), dict(linear=True), dict(restitution=0), dict(restitution=1.5)):
+		refused(engines, options)
 	O.engines = engines()
 	for options in (dict(fraction=0), dict(fraction=0.7), dict(fraction=float('nan')), dict(impactVelocity=-1), dict(impactVelocity=float('inf'))):
-		try:
-			criticalTimeStep(**options)
-		except ValueError as error:
-			print("criticalTimeStep(%s) refused: %s" % (options, error))
-		else:
-			check(False, "criticalTimeStep(%s) was accepted" % options)
+		refused(criticalTimeStep, options)
 	try:
 		criticalTimeStep(safety=0.2)  # the old keyword: its meaning changed, so it must not pass silently
 	except TypeError:
