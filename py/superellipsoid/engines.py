@@ -172,11 +172,14 @@ def criticalTimeStep(fraction=0.02, impactVelocity=None, bodies=None):
 	a >= b >= c: ab/c, ellipticity ignored, which changes the duration by < 2 %); a flat face (shape index > 2) makes a
 	contact linear in the overlap, F = 4/3 E* sqrt(a b) overlap (the law's bound of the contact width by the body's);
 	with the linear law (``engines(linear=True)``) the spring ``normalStiffness``. A clump's mass is the whole clump's,
-	with the radius of its largest member. The duration is that of the undamped impact (Hertz: 2.868 (m*^2 / (R* E*^2
-	v))^(1/5); spring: pi sqrt(m*/k)); damping lengthens it.
+	with the radius of its largest member, and its members that touch a plane together (within 3 peak overlaps of one
+	contact) act in parallel: n Hertz contacts shorten the duration by n^(-2/5), n springs by n^(-1/2). The duration is
+	that of the undamped impact (Hertz: 2.868 (m*^2 / (R* E*^2 v))^(1/5); spring: pi sqrt(m*/k)); damping lengthens it.
 
-	:param float fraction: fraction of the contact duration [-], in (0, 0.5]; the default 0.1 gives rebounds within 1 %
-	    of the converged ones (README, time-step table).
+	:param float fraction: fraction of the contact duration [-], in (0, 0.5]; the default 0.02 gives rebounds within
+	    1 % of those at a 20 times smaller step for super-ellipsoids, spheres and clumps of 3 to 17 spheres (README,
+	    time-step table; 0.03 missed it for 17-sphere clumps lying flat). Larger fractions (up to ~0.1) stay stable and
+	    suit settling runs where the rebound does not matter.
 	:param float impactVelocity: the fastest normal impact expected [m/s]; None: the largest of 1 m/s, the fastest
 	    body's speed and the speed of a fall through the scene's height (along gravity).
 	:raises ValueError: when there is no dynamic super-ellipsoid or sphere, or for a bad fraction or velocity.
