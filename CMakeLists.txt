@@ -9,12 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
+include(cmake/YadeEnvironment.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
-find_package(Python3 3.11 EXACT REQUIRED COMPONENTS Development)  # yade's own Python (/usr/bin/python3.11)
-find_package(Boost 1.74 REQUIRED COMPONENTS python311 serialization log system thread filesystem iostreams regex date_time chrono atomic)
+set(Python3_EXECUTABLE ${YADE_PYTHON})  # the headers of the Python yade runs, not whichever comes first on PATH
+find_package(Python3 ${YADE_PYTHON_VERSION} EXACT REQUIRED COMPONENTS Development)
+find_package(Boost 1.74 REQUIRED COMPONENTS python${YADE_PYTHON_TAG} serialization log system thread filesystem iostreams regex date_time chrono atomic)
 find_package(MPI REQUIRED COMPONENTS CXX)
-include(cmake/YadeEnvironment.cmake)
 
 # Geometry and contact math: Eigen only, fast to compile, unit-tested on its own.
 file(GLOB MATH_SOURCES CONFIGURE_DEPENDS pkg/superellipsoid/math/*.cpp)
@@ -31,13 +32,13 @@ target_include_directories(superellipsoid PRIVATE ${YADE_INCLUDE_DIRS} pkg)
 target_compile_definitions(superellipsoid PRIVATE ${YADE_COMPILE_DEFINITIONS} ${YADE_ABI_DEFINITIONS})
 target_link_directories(superellipsoid PRIVATE ${YADE_LIB_DIR})
 target_link_libraries(superellipsoid PRIVATE superellipsoid_math yade pkg_common pkg_dem
-  Python3::Python Boost::python311 Boost::serialization Boost::log Boost::system Boost::thread Boost::filesystem
+  Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization Boost::log Boost::system Boost::thread Boost::filesystem
   Boost::iostreams Boost::regex OpenMP::OpenMP_CXX MPI::MPI_CXX)
 set_target_properties(superellipsoid PROPERTIES INSTALL_RPATH "${YADE_LIB_DIR}" BUILD_WITH_INSTALL_RPATH ON)
 
 # Where yade finds plugins: every lib*.so under <prefix>/lib/<arch>/yade<suffix>, recursively.
 set(PLUGIN_INSTALL_DIR "${YADE_LIB_DIR}/superellipsoid" CACHE PATH "Folder (walked by yade at start-up) for the plugin")
-set(PYTHON_INSTALL_DIR "/usr/local/lib/python3.11/dist-packages" CACHE PATH "Folder on yade's sys.path for the Python package")
+set(PYTHON_INSTALL_DIR "${YADE_PYTHON_SITE_DIR}" CACHE PATH "Folder on yade's sys.path for the Python package")
 install(TARGETS superellipsoid LIBRARY DESTINATION ${PLUGIN_INSTALL_DIR})
 install(DIRECTORY py/superellipsoid DESTINATION ${PYTHON_INSTALL_DIR} PATTERN "__pycache__" EXCLUDE)
 # The scenario scripts travel with the package, so that the installed checks (yade --check) find them.
@@ -48,7 +49,7 @@ install(FILES ${CHECK_SCRIPTS} DESTINATION ${YADE_LIB_DIR}/py/yade/tests/checks)
 
 # A YADE_PREFIX overlay inside the build tree, so that tests load this build's plugin, not an installed copy.
 set(OVERLAY_DIR ${CMAKE_BINARY_DIR}/overlay)
-set(OVERLAY_LIB_DIR ${OVERLAY_DIR}/lib/x86_64-linux-gnu/yade${YADE_SUFFIX})
+set(OVERLAY_LIB_DIR ${OVERLAY_DIR}/lib/${YADE_MULTIARCH}/yade${YADE_SUFFIX})
 file(MAKE_DIRECTORY ${OVERLAY_LIB_DIR}/superellipsoid)
 file(CREATE_LINK ${YADE_LIB_DIR}/py ${OVERLAY_LIB_DIR}/py SYMBOLIC)
 add_custom_command(TARGET superellipsoid POST_BUILD

@@ -12,7 +12,6 @@ build_dir="$here/build"
 overlay=""
 install=1
 jobs=$(nproc)
-yade_lib=/usr/lib/x86_64-linux-gnu/yade-double
 src_dir=${YADE_SOURCE_DIR:-/usr/local/src/yade-2023.02a}
 
 die() { echo "setup.sh: $*" >&2; exit 1; }
@@ -42,7 +41,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" python3-numpy python3-matplotlib
 fi
 
-version=$(HOME=${HOME:-/tmp} /usr/bin/python3.11 -c "import sys; sys.path.insert(0, '$yade_lib/py/yade'); import config; print(config.version)") \
+# Where the installed yade lives, from its launcher (Debian: yade -> yade-double) and the Python on its first line.
+launcher=$(readlink -f "$(command -v yade)") || die "no yade launcher on PATH"
+yade_python=$(head -n 1 "$launcher" | sed 's/^#! *//; s/ .*//')
+multiarch=$("$yade_python" -c "import sysconfig; print(sysconfig.get_config_var('MULTIARCH'))") || die "cannot run yade's Python $yade_python"
+yade_lib="$(dirname "$(dirname "$launcher")")/lib/$multiarch/$(basename "$launcher")"
+site_dir=$("$yade_python" -c "import site; print(site.getsitepackages()[0])")
+
+version=$(HOME=${HOME:-/tmp} "$yade_python" -c "import sys; sys.path.insert(0, '$yade_lib/py/yade'); import config; print(config.version)") \
   || die "cannot read the installed yade's version from $yade_lib/py/yade/config.py"
 
 if [ ! -f "$src_dir/core/Shape.hpp" ]; then
@@ -63,14 +69,14 @@ if [ -z "$overlay" ]; then
   [ "$(id -u)" -eq 0 ] || die "a system install needs root; as a user, run: ./setup.sh --overlay ~/yade-overlay"
   # yade loads every libsuperellipsoid.so under its library folder: remove old copies so that only the new one remains.
   find "$yade_lib" -name 'libsuperellipsoid*.so*' -not -path "$yade_lib/py/*" -delete
-  rm -rf /usr/local/lib/python3.11/dist-packages/superellipsoid
+  rm -rf "$site_dir/superellipsoid"
   # Files of the previous install from this build folder (e.g. check scripts since renamed) go too.
   [ -f "$build_dir/install_manifest.txt" ] && xargs -r rm -f < "$build_dir/install_manifest.txt"
   cmake --install "$build_dir" > /dev/null
-  echo "== installed: $(find "$yade_lib" -name 'libsuperellipsoid.so') and /usr/local/lib/python3.11/dist-packages/superellipsoid"
+  echo "== installed: $(find "$yade_lib" -name 'libsuperellipsoid.so') and $site_dir/superellipsoid"
   echo "   try: yade -n -x $here/scripts/packing.py"
 else
-  lib="$overlay/lib/x86_64-linux-gnu/yade-double"
+  lib="$overlay/lib/$multiarch/$(basename "$launcher")"
   mkdir -p "$lib/superellipsoid" "$overlay/python"
   ln -sfn "$yade_lib/py" "$lib/py"
   rm -f "$lib/superellipsoid/"libsuperellipsoid*.so*

@@ -1,10 +1,34 @@
 # Finds the installed (Debian) YADE, its matching header tree, the ABI-relevant defines and the object sizes its
 # binaries allocate. Sets YADE_LIB_DIR, YADE_VERSION, YADE_COMPILE_DEFINITIONS, YADE_ABI_DEFINITIONS, YADE_INCLUDE_DIRS.
 
-set(YADE_SUFFIX "-double" CACHE STRING "Suffix of the installed yade build (Debian: -double)")
-set(YADE_LIB_DIR "/usr/lib/x86_64-linux-gnu/yade${YADE_SUFFIX}" CACHE PATH "Folder holding libyade.so and py/")
+# The installed launcher tells the rest: its prefix, and (shebang) the Python yade runs; that Python gives the
+# architecture's library folder name and its site-packages folder.
+find_program(YADE_LAUNCHER yade DOC "The installed yade launcher")
+if(NOT YADE_LAUNCHER)
+  message(FATAL_ERROR "No yade launcher on PATH (install it with: apt-get install yade).")
+endif()
+file(STRINGS "${YADE_LAUNCHER}" _shebang LIMIT_COUNT 1)
+string(REGEX REPLACE "^#! *([^ ]+).*$" "\\1" _launcher_python "${_shebang}")
+get_filename_component(_yade_launcher "${YADE_LAUNCHER}" REALPATH)  # Debian: yade -> yade-double
+get_filename_component(_yade_name "${_yade_launcher}" NAME)
+string(REGEX REPLACE "^yade" "" _yade_suffix "${_yade_name}")
+get_filename_component(_yade_prefix "${_yade_launcher}" DIRECTORY)
+get_filename_component(_yade_prefix "${_yade_prefix}" DIRECTORY)
+set(YADE_PYTHON "${_launcher_python}" CACHE FILEPATH "The Python that yade runs (from the launcher's first line)")
+execute_process(COMMAND ${YADE_PYTHON} -c "import site, sys, sysconfig; print(sysconfig.get_config_var('MULTIARCH')); print(site.getsitepackages()[0]); print('%d.%d' % sys.version_info[:2])"
+  OUTPUT_VARIABLE _python_facts RESULT_VARIABLE _rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT _rc EQUAL 0)
+  message(FATAL_ERROR "Could not run yade's Python ${YADE_PYTHON} (first line of ${YADE_LAUNCHER}).")
+endif()
+string(REPLACE "\n" ";" _python_facts "${_python_facts}")
+list(GET _python_facts 0 YADE_MULTIARCH)
+list(GET _python_facts 1 YADE_PYTHON_SITE_DIR)
+list(GET _python_facts 2 YADE_PYTHON_VERSION)
+string(REPLACE "." "" YADE_PYTHON_TAG "${YADE_PYTHON_VERSION}")
+
+set(YADE_SUFFIX "${_yade_suffix}" CACHE STRING "Suffix of the installed yade build (Debian: -double, from the launcher's name)")
+set(YADE_LIB_DIR "${_yade_prefix}/lib/${YADE_MULTIARCH}/yade${YADE_SUFFIX}" CACHE PATH "Folder holding libyade.so and py/")
 set(YADE_SOURCE_DIR "/usr/local/src/yade-2023.02a" CACHE PATH "YADE source tree at the installed version (headers only are used)")
-set(YADE_PYTHON "/usr/bin/python3.11" CACHE FILEPATH "The Python that yade runs")
 
 if(NOT EXISTS "${YADE_LIB_DIR}/libyade.so" OR NOT EXISTS "${YADE_LIB_DIR}/py/yade/config.py")
   message(FATAL_ERROR "No installed yade found in ${YADE_LIB_DIR} (install it with: apt-get install yade).")

@@ -1,7 +1,7 @@
 """Shape error of the multi-sphere approximation of the paper's spheroids (You & Zhao 2018).
 
 Spheroids with half-lengths (1, 1, alpha): alpha < 1 oblate, alpha > 1 prolate (symmetry axis z). Runs with
-plain Python 3 and numpy (no YADE): ``/usr/bin/python3.11 scripts/multisphere_table.py`` (about a minute).
+plain Python 3 and numpy (no YADE): ``python3 scripts/multisphere_table.py`` (about a minute).
 """
 import importlib.util
 import os

@@ -1,5 +1,5 @@
 # Multi-sphere construction: members inscribed, extremes reached, symmetric layout, shape error decreasing with N.
-#   cd /tmp && PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkMultisphereGeometry.py
+#   from the repository root: PYTHONPATH=py yade -n -x tests/checks/checkMultisphereGeometry.py
 import math
 
 import numpy as np

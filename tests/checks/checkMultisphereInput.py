@@ -1,5 +1,5 @@
 # Multi-sphere builders: bad input raises TypeError/ValueError with nothing added to the scene.
-#   cd /tmp && PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkMultisphereInput.py
+#   from the repository root: PYTHONPATH=py yade -n -x tests/checks/checkMultisphereInput.py
 import numpy as np
 
 from superellipsoid.multisphere import multisphere, multisphereMembers, multisphereShapeError

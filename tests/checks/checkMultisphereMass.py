@@ -1,5 +1,5 @@
 # Multi-sphere clumps: exact ellipsoid mass and inertia, kept through free flight and O.save/O.load.
-#   cd /tmp && PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkMultisphereMass.py
+#   from the repository root: PYTHONPATH=py yade -n -x tests/checks/checkMultisphereMass.py
 import math
 import os
 import tempfile

@@ -20,7 +20,7 @@
 #     R* for the curvatures c/a^2, c/b^2), since the central member reaches the ellipsoid's equator exactly; both long axes horizontal (orientations printed);
 # (c) rollingFriction acts on clumps as on super-ellipsoids: the N = 9 drop with rollingFriction 0 is still moving
 #     after 2 s (rocking on its central sphere) where the one with 0.05 is not.
-#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkMultisphereRest.py
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkMultisphereRest.py
 O.reset()
 
 from superellipsoid.testing import check, hertzEllipticalRadius

@@ -9,7 +9,7 @@
 #     (interlocking of elongated particles, You & Zhao 2018 and the drum literature);
 # (d) impossible inputs (fill > 1, a drum narrower than 5 particle lengths, --particles) exit non-zero with a message
 #     before any simulation.
-#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkScenarioDrum.py
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioDrum.py
 import csv
 import math
 import os

@@ -10,7 +10,7 @@
 #     particles, D0/d = 5) scatters between seeds: rate / Beverloo measured 0.97 to 1.29 over seeds 1-3;
 # (d) impossible inputs (an orifice narrower than the particles, a hopper without a bottom ledge) exit non-zero with
 #     a message before any simulation.
-#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkScenarioHopper.py
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioHopper.py
 import csv
 import os
 import tempfile

@@ -15,7 +15,7 @@
 #     smaller with a waist between its spheres, so its particles nest closer (measured seeds 1-3: +0.079..+0.088 in
 #     both fractions; its solid fraction, with the clump's own volume, is then close to se's: printed only);
 # every bed settles and keeps its particles.
-#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkScenarioModels.py
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioModels.py
 import tempfile
 
 from superellipsoid.testing import check, runScenarioJobs, scenarioScript

@@ -7,7 +7,7 @@
 #     aspect 1.5-2 pack denser than spheres, Donev et al. 2004 for frictionless, Zhou et al. 2011 with friction);
 # (c) a tiny ms run through the yade-batch path (YADE_BATCH=table:line, as yade-batch sets it, read by
 #     readParamsFromTable) gives the same result.json (inputs, measured, steps) as the same run through the options.
-#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkScenarioPacking.py
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioPacking.py
 import json
 import os
 import tempfile

@@ -3,7 +3,7 @@
 # fails the tests (the scenario scripts packing.py, drum.py and hopper.py run in checkScenario*): the benchmarks
 # (benchmark.py: JSON with the models' figures; bench_contacts.py: JSON with per-contact costs), compare.py on two
 # packing results (table and CSV), multisphere_table.py (the shape-error table). Each runs in its own process.
-#   cd /tmp && YADE_PREFIX=/work/main/build/overlay PYTHONPATH=/work/main/py yade -n -x /work/main/tests/checks/checkScriptsRun.py
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScriptsRun.py
 import glob
 import json
 import os
