@@ -26,8 +26,10 @@ def check(condition, message):
 def scenarioScript(name):
 	"""Path of a scenario script (e.g. 'packing.py'): the repository's scripts/ when the check runs from a checkout
 	(``yade -n -x tests/checks/...``), else the copy installed in this package (``yade --check``)."""
-	here = os.path.dirname(os.path.abspath(sys.argv[0]))
-	for folder in (os.path.join(here, '..', '..', 'scripts'), os.path.join(os.path.dirname(os.path.abspath(__file__)), 'scripts')):
+	folders = [os.path.join(os.path.dirname(os.path.abspath(__file__)), 'scripts')]
+	if sys.argv and sys.argv[0]:  # empty under ``yade --check``, which runs the installed checks
+		folders.insert(0, os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), '..', '..', 'scripts'))
+	for folder in folders:
 		path = os.path.normpath(os.path.join(folder, name))
 		if os.path.isfile(path):
 			return path
