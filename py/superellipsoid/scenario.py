@@ -418,14 +418,16 @@ class ResultWriter:
 	* :meth:`series` appends a row to ``<name>.csv`` (header from the first row's keys) and flushes it, so a killed
 	  run keeps its time series;
 	* :meth:`progress` prints step, simulated time, kinetic energy, elapsed wall time and the ETA;
-	* :meth:`snapshot` writes ``vtk/particles_<step>.vtk`` (legacy VTK polydata: super-ellipsoid surface meshes,
-	  clump members as sphere meshes, cell data ``particle`` = particle id); :meth:`maybeSnapshot` does so when
+	* :meth:`snapshot` writes ``vtk/particles_<step>.vtk`` (legacy VTK polydata: closed super-ellipsoid surface meshes,
+	  clump members as sphere meshes, one point per pole, every edge shared by two polygons; cell data ``particle`` =
+	  particle id and the vectors halfLengths, shapeIndices, velocity, angularVelocity, axis = local x in global
+	  coordinates); :meth:`maybeSnapshot` does so when
 	  ``vtkEvery`` steps have passed since the last one (checked whenever it is called);
 	* :meth:`finish` writes ``result.json`` (``scenario``: the script's name, inputs, measured quantities, ``particles``, ``steps``, ``wallTime`` [s],
 	  ``timePerStep`` [s]) and ``<name>.png`` plots of every series against its first column (matplotlib, Agg).
 	"""
 
-	def __init__(self, out, inputs, vtkEvery=0, meshResolution=(8, 16)):
+	def __init__(self, out, inputs, vtkEvery=0, meshResolution=(24, 48)):
 		"""
 		:param str out: output folder (created).
 		:param inputs: the options (an argparse Namespace or a dict), stored under ``inputs`` in result.json.
@@ -469,8 +471,8 @@ class ResultWriter:
 		folder = os.path.join(self.out, 'vtk')
 		os.makedirs(folder, exist_ok=True)
 		path = os.path.join(folder, 'particles_%08d.vtk' % O.iter)
-		meshes = [(i, points) for i in ids for points in _surfaceMeshes(O.bodies[i], self.meshResolution)]
-		_writeVtk(path, meshes, self.meshResolution)
+		meshes = [(i, _particleFields(O.bodies[i]), points, polygons) for i in ids for points, polygons in _surfaceMeshes(O.bodies[i], self.meshResolution)]
+		_writeVtk(path, meshes)
 		self.lastSnapshot = O.iter
 		return path
 
@@ -510,35 +512,66 @@ def _jsonValue(value):
 
 
 def _surfaceMeshes(body, resolution):
-	"""Global surface points (nLat+1, nLon, 3) of a particle: one grid for a super-ellipsoid, one per clump member."""
+	"""Closed surface meshes of a particle, global: (points, polygons) per super-ellipsoid or clump member, points
+	(nLat - 1) nLon ring points of the interior latitudes then the two poles (one point each), polygons as index
+	tuples (quads between rings, triangles around the poles), so that every edge is shared by exactly two polygons."""
 	nLat, nLon = resolution
-	eta = np.linspace(-math.pi / 2, math.pi / 2, nLat + 1)
+	eta = np.linspace(-math.pi / 2, math.pi / 2, nLat + 1)[1:-1]
 	omega = np.linspace(-math.pi, math.pi, nLon, endpoint=False)
 	if isinstance(body.shape, Superellipsoid):
-		local = np.array([[list(body.shape.surfacePoint(e, w)) for w in omega] for e in eta])
+		rings = np.array([[list(body.shape.surfacePoint(e, w)) for w in omega] for e in eta]).reshape(-1, 3)
+		poles = np.array([list(body.shape.surfacePoint(-math.pi / 2, 0)), list(body.shape.surfacePoint(math.pi / 2, 0))])
 		rotation = np.array(body.state.ori.toRotationMatrix())
-		return [np.array(body.state.pos) + local @ rotation.T]
+		return [(np.array(body.state.pos) + np.vstack([rings, poles]) @ rotation.T, _closedGrid(nLat, nLon))]
 	unit = np.stack(np.broadcast_arrays(np.cos(eta)[:, None] * np.cos(omega), np.cos(eta)[:, None] * np.sin(omega), np.sin(eta)[:, None]), axis=-1)
+	sphere = np.vstack([unit.reshape(-1, 3), [[0, 0, -1], [0, 0, 1]]])
 	members = [O.bodies[m] for m in body.shape.members] if body.isClump else [body]
-	return [np.array(m.state.pos) + m.shape.radius * unit for m in members]
+	return [(np.array(m.state.pos) + m.shape.radius * sphere, _closedGrid(nLat, nLon)) for m in members]
 
 
-def _writeVtk(path, meshes, resolution):
-	"""Legacy ASCII VTK polydata of quad meshes (particle id, points (nLat+1, nLon, 3)); longitudes wrap around."""
-	nLat, nLon = resolution
-	perMesh = (nLat + 1) * nLon
-	quads = [(j * nLon + k, j * nLon + (k + 1) % nLon, (j + 1) * nLon + (k + 1) % nLon, (j + 1) * nLon + k) for j in range(nLat) for k in range(nLon)]
+def _closedGrid(nLat, nLon):
+	"""Polygons of a latitude-longitude grid of nLat - 1 rings of nLon points closed by two pole points (the last two)."""
+	rings = nLat - 1
+	south, north = rings * nLon, rings * nLon + 1
+	at = lambda j, k: j * nLon + k % nLon
+	polygons = [(at(j, k), at(j, k + 1), at(j + 1, k + 1), at(j + 1, k)) for j in range(rings - 1) for k in range(nLon)]
+	polygons += [(south, at(0, k + 1), at(0, k)) for k in range(nLon)]
+	polygons += [(north, at(rings - 1, k), at(rings - 1, k + 1)) for k in range(nLon)]
+	return polygons
+
+
+def _particleFields(body):
+	"""Per-particle cell fields of the VTK snapshot: name -> (kind, values)."""
+	state = body.state
+	shape = body.shape if isinstance(body.shape, Superellipsoid) else None
+	return {
+	        'halfLengths': ('VECTORS', list(shape.halfLengths) if shape else [0.0, 0.0, 0.0]),
+	        'shapeIndices': ('VECTORS', list(shape.shapeIndices) + [0.0] if shape else [0.0, 0.0, 0.0]),
+	        'velocity': ('VECTORS', list(state.vel)),
+	        'angularVelocity': ('VECTORS', list(state.angVel)),
+	        'axis': ('VECTORS', list(state.ori * Vector3(1, 0, 0))),
+	}
+
+
+def _writeVtk(path, meshes):
+	"""Legacy ASCII VTK polydata of closed particle meshes [(particle id, fields, points, polygons)], cell data: the
+	particle id and its fields (shapeIndices padded with 0, zero halfLengths for clumps and spheres)."""
+	counts = [len(points) for _, _, points, _ in meshes]
+	offsets = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int) if meshes else []
+	cells = sum(len(polygons) for _, _, _, polygons in meshes)
 	with open(path, 'w') as handle:
 		handle.write("# vtk DataFile Version 3.0\nparticles at step %d, t = %.9g s\nASCII\nDATASET POLYDATA\n" % (O.iter, O.time))
-		handle.write("POINTS %d double\n" % (perMesh * len(meshes)))
-		for _, points in meshes:
-			np.savetxt(handle, points.reshape(-1, 3), fmt='%.9g')
-		handle.write("POLYGONS %d %d\n" % (len(quads) * len(meshes), 5 * len(quads) * len(meshes)))
-		for n in range(len(meshes)):
-			offset = n * perMesh
-			handle.write(''.join("4 %d %d %d %d\n" % tuple(offset + v for v in quad) for quad in quads))
-		handle.write("CELL_DATA %d\nSCALARS particle int 1\nLOOKUP_TABLE default\n" % (len(quads) * len(meshes)))
-		handle.write(''.join(("%d\n" % i) * len(quads) for i, _ in meshes))
+		handle.write("POINTS %d double\n" % sum(counts))
+		for _, _, points, _ in meshes:
+			np.savetxt(handle, points, fmt='%.9g')
+		handle.write("POLYGONS %d %d\n" % (cells, sum(len(p) + 1 for _, _, _, polygons in meshes for p in polygons)))
+		for offset, (_, _, _, polygons) in zip(offsets, meshes):
+			handle.write(''.join("%d %s\n" % (len(p), ' '.join(str(offset + v) for v in p)) for p in polygons))
+		handle.write("CELL_DATA %d\nSCALARS particle int 1\nLOOKUP_TABLE default\n" % cells)
+		handle.write(''.join(("%d\n" % i) * len(polygons) for i, _, _, polygons in meshes))
+		for name in (meshes[0][1] if meshes else {}):
+			handle.write("VECTORS %s double\n" % name)
+			handle.write(''.join(("%.9g %.9g %.9g\n" % tuple(fields[name][1])) * len(polygons) for _, fields, _, polygons in meshes))
 
 
 def _plotSeries(csvPath, pngPath):

@@ -1,0 +1,105 @@
+# -*- coding: utf-8
+# The VTK snapshots of superellipsoid.scenario.ResultWriter are closed surfaces ParaView can trust: for a rotated
+# ellipsoid, a blocky super-ellipsoid (s1 = 4, s2 = 3) and a 5-sphere clump, every edge of each particle mesh is
+# shared by exactly two polygons (no open edge, no seam duplicate, one point per pole), the polygons face outwards
+# (positive enclosed volume), and the enclosed volume (divergence theorem) is within 1 % of the exact one at the
+# default resolution (24 x 48; measured -0.71 % for the ellipsoid and the member spheres, -0.61 % for the blocky
+# shape; the previous meshes had 2 x 16 duplicated pole points and open seams there); the cell fields
+# (particle, halfLengths, shapeIndices, velocity, angularVelocity, axis) carry each particle's values.
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioVtk.py
+O.reset()
+
+import collections
+import math
+import tempfile
+
+import numpy as np
+
+from superellipsoid import multisphere, superellipsoid
+from superellipsoid.scenario import ResultWriter
+from superellipsoid.testing import check
+
+
+def _readVtk(path):
+	"""(points, polygons, cell arrays by name) of a legacy ASCII polydata file written by ResultWriter."""
+	tokens = open(path).read().split('\n')
+	at = next(i for i, line in enumerate(tokens) if line.startswith('POINTS'))
+	nPoints = int(tokens[at].split()[1])
+	points = np.loadtxt(tokens[at + 1:at + 1 + nPoints])
+	at += 1 + nPoints
+	nPolygons = int(tokens[at].split()[1])
+	polygons = [[int(v) for v in line.split()[1:]] for line in tokens[at + 1:at + 1 + nPolygons]]
+	at += 1 + nPolygons
+	cells = {'particle': np.array([int(v) for v in tokens[at + 3:at + 3 + nPolygons]])}
+	at += 3 + nPolygons
+	while at < len(tokens) and tokens[at].startswith('VECTORS'):
+		cells[tokens[at].split()[1]] = np.loadtxt(tokens[at + 1:at + 1 + nPolygons])
+		at += 1 + nPolygons
+	return points, polygons, cells
+
+
+def _enclosedVolume(points, polygons):
+	"""Signed volume enclosed by the polygons (fan triangulation, divergence theorem)."""
+	volume = 0.0
+	for p in polygons:
+		for k in range(1, len(p) - 1):
+			volume += np.dot(points[p[0]], np.cross(points[p[k]], points[p[k + 1]])) / 6
+	return volume
+
+
+def _vtkCheck():
+	O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+	ellipsoid = O.bodies.append(superellipsoid((0.1, 0, 0), (0.02, 0.012, 0.008), orientation=Quaternion((1, 2, 3), 0.7)))
+	blocky = O.bodies.append(superellipsoid((0, 0.1, 0), (0.015, 0.01, 0.012), (4, 3), orientation=Quaternion((0, 1, 1), 0.4)))
+	clump = multisphere((0, 0, 0.1), (0.02, 0.01, 0.01), 5)
+	O.bodies[ellipsoid].state.vel = Vector3(1, 2, 3)
+	writer = ResultWriter(tempfile.mkdtemp(prefix='checkScenarioVtk'), {})
+	points, polygons, cells = _readVtk(writer.snapshot([ellipsoid, blocky, clump]))
+	meshes = collections.defaultdict(list)  # connected meshes: one per super-ellipsoid, one per clump member
+	for polygon, particle, component in zip(polygons, cells['particle'], _components(polygons, len(points))):
+		meshes[(particle, component)].append(polygon)
+	print("checkScenarioVtk: %d points, %d polygons, %d meshes" % (len(points), len(polygons), len(meshes)))
+	check(len(meshes) == 2 + 5, "expected 7 closed meshes (2 super-ellipsoids, 5 members), got %d" % len(meshes))
+	for (particle, _), mesh in meshes.items():
+		edges = collections.Counter(tuple(sorted((p[k], p[(k + 1) % len(p)]))) for p in mesh for k in range(len(p)))
+		open_ = sum(1 for n in edges.values() if n != 2)
+		volume = _enclosedVolume(points, mesh)
+		body = O.bodies[int(particle)]
+		if particle == clump:
+			radius = max(np.linalg.norm(points[v] - points[mesh[0][0]]) for p in mesh for v in p) / 2  # the member's diameter / 2
+			exact = 4.0 / 3.0 * math.pi * radius**3
+		else:
+			exact = body.shape.volume()
+		print("checkScenarioVtk: particle %d: %d polygons, %d edges not shared by exactly two, volume %.6g vs %.6g (%+.2f %%)" %
+		      (particle, len(mesh), open_, volume, exact, 100 * (volume / exact - 1)))
+		check(open_ == 0, "particle %d: %d open or over-shared edges" % (particle, open_))
+		check(volume > 0 and abs(volume / exact - 1) < 0.01, "particle %d: enclosed volume %g, exact %g" % (particle, volume, exact))
+	first = cells['particle'] == ellipsoid
+	check(np.allclose(cells['velocity'][first], [1, 2, 3]), "velocity field of particle %d: %s" % (ellipsoid, cells['velocity'][first][0]))
+	check(np.allclose(cells['halfLengths'][first], [0.02, 0.012, 0.008]), "halfLengths field: %s" % cells['halfLengths'][first][0])
+	axis = np.array(O.bodies[blocky].state.ori * Vector3(1, 0, 0))
+	check(np.allclose(cells['axis'][cells['particle'] == blocky], axis) and np.allclose(cells['shapeIndices'][cells['particle'] == blocky], [4, 3, 0]),
+	      "axis / shapeIndices fields of the blocky particle")
+
+
+def _components(polygons, nPoints):
+	"""Connected component (smallest point index) of each polygon, by union-find over shared points."""
+	parent = list(range(nPoints))
+
+	def root(v):
+		while parent[v] != v:
+			parent[v] = parent[parent[v]]
+			v = parent[v]
+		return v
+
+	for p in polygons:
+		for v in p[1:]:
+			a, b = root(p[0]), root(v)
+			parent[max(a, b)] = min(a, b)
+	return [root(p[0]) for p in polygons]
+
+
+try:
+	_vtkCheck()
+finally:
+	O.reset()
