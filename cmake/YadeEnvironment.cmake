@@ -15,12 +15,21 @@ string(REGEX REPLACE "^yade" "" _yade_suffix "${_yade_name}")
 get_filename_component(_yade_prefix "${_yade_launcher}" DIRECTORY)
 get_filename_component(_yade_prefix "${_yade_prefix}" DIRECTORY)
 set(YADE_PYTHON "${_launcher_python}" CACHE FILEPATH "The Python that yade runs (from the launcher's first line)")
-execute_process(COMMAND ${YADE_PYTHON} -c "import site, sys, sysconfig; print(sysconfig.get_config_var('MULTIARCH')); print(site.getsitepackages()[0]); print('%d.%d' % sys.version_info[:2])"
-  OUTPUT_VARIABLE _python_facts RESULT_VARIABLE _rc OUTPUT_STRIP_TRAILING_WHITESPACE)
-if(NOT _rc EQUAL 0)
-  message(FATAL_ERROR "Could not run yade's Python ${YADE_PYTHON} (first line of ${YADE_LAUNCHER}).")
-endif()
-string(REPLACE "\n" ";" _python_facts "${_python_facts}")
+
+# Runs a line of Python with yade's interpreter; `out` becomes the list of the lines it prints, or configuration stops
+# with `failure`.
+function(run_yade_python out code failure)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env HOME=${CMAKE_BINARY_DIR} YADE_PREFIX=${_yade_prefix} ${YADE_PYTHON} -c "${code}"
+    OUTPUT_VARIABLE _output RESULT_VARIABLE _rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_VARIABLE _error)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "${failure}: ${_error}")
+  endif()
+  string(REPLACE "\n" ";" _output "${_output}")
+  set(${out} "${_output}" PARENT_SCOPE)
+endfunction()
+
+run_yade_python(_python_facts "import site, sys, sysconfig; print(sysconfig.get_config_var('MULTIARCH')); print(site.getsitepackages()[0]); print('%d.%d' % sys.version_info[:2])"
+  "Could not run yade's Python ${YADE_PYTHON} (first line of ${YADE_LAUNCHER})")
 list(GET _python_facts 0 YADE_MULTIARCH)
 list(GET _python_facts 1 YADE_PYTHON_SITE_DIR)
 list(GET _python_facts 2 YADE_PYTHON_VERSION)
@@ -35,14 +44,8 @@ if(NOT EXISTS "${YADE_LIB_DIR}/libyade.so" OR NOT EXISTS "${YADE_LIB_DIR}/py/yad
 endif()
 
 # Version, features and precision as the installed yade reports them.
-execute_process(
-  COMMAND ${CMAKE_COMMAND} -E env HOME=${CMAKE_BINARY_DIR} YADE_PREFIX=/usr
-          ${YADE_PYTHON} -c "import sys; sys.path.insert(0, '${YADE_LIB_DIR}/py/yade'); import config as c; print(c.version); print(':'.join(f for f in c.features if f)); print(c.highPrecisionBits, c.highPrecisionDecimalPlaces)"
-  OUTPUT_VARIABLE _yade_config RESULT_VARIABLE _rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_VARIABLE _err)
-if(NOT _rc EQUAL 0)
-  message(FATAL_ERROR "Could not read the installed yade's configuration (${YADE_LIB_DIR}/py/yade/config.py): ${_err}")
-endif()
-string(REPLACE "\n" ";" _yade_config "${_yade_config}")
+run_yade_python(_yade_config "import sys; sys.path.insert(0, '${YADE_LIB_DIR}/py/yade'); import config as c; print(c.version); print(':'.join(f for f in c.features if f)); print(c.highPrecisionBits, c.highPrecisionDecimalPlaces)"
+  "Could not read the installed yade's configuration (${YADE_LIB_DIR}/py/yade/config.py)")
 list(GET _yade_config 0 YADE_VERSION)
 list(GET _yade_config 1 _features)
 list(GET _yade_config 2 _precision)
