@@ -158,7 +158,7 @@ def bedTop(ids):
 def fillDrum(options, material, inner, rng, writer):
 	"""Generate the particles in batches (module docstring, step 2) and return their ids."""
 	ids, volume, reach = [], scenario.particleVolume(options), max(options.halfLengths)
-	shapeIndex = options.shapeIndex if options.model == 'se' else 2.0
+	shapeIndices = (options.shapeIndex, options.shapeIndex) if options.model == 'se' else (2.0, 2.0)
 	halfLength = options.drumLength / 2
 	while len(ids) < options.particles:
 		box = generationBox(inner, bedTop(ids) + 0.01 * options.diameter, reach)
@@ -167,7 +167,7 @@ def fillDrum(options, material, inner, rng, writer):
 		if count < 1:
 			sys.exit(full)
 		lower, upper = (box[0], -halfLength, box[2]), (box[1], halfLength, box[3])
-		centres, orientations = placeBatch(count, options, shapeIndex, lower, upper, rng, full)
+		centres, orientations = placeBatch(count, options, shapeIndices, lower, upper, rng, full)
 		first = not ids
 		ids += [scenario.addParticle(options.model, c, q, options, material) for c, q in zip(centres, orientations)]
 		if first:
@@ -177,12 +177,12 @@ def fillDrum(options, material, inner, rng, writer):
 	return ids
 
 
-def placeBatch(count, options, shapeIndex, lower, upper, rng, message):
+def placeBatch(count, options, shapeIndices, lower, upper, rng, message):
 	"""scenario.randomPlacement of up to `count` particles in the box [lower, upper] [m], halving the count until they
 	fit; exit with `message` when not even one does. Return (centres, orientations)."""
 	while True:
 		try:
-			return scenario.randomPlacement(count, options.halfLengths, shapeIndex, lower, upper, rng, gap=0.01 * options.diameter)
+			return scenario.randomPlacement(count, options.halfLengths, shapeIndices, lower, upper, rng, gap=0.01 * options.diameter)
 		except RuntimeError as error:
 			if count == 1:
 				sys.exit("%s (%s)" % (message, error))

@@ -118,8 +118,8 @@ def fill(options, material, rng):
 	"""Generate the particles above the closed gate (module docstring, step 2); return (ids, region height [m])."""
 	half = options.hopperWidth / 2
 	height = options.particles * scenario.particleVolume(options) / (GENERATION_FILL * options.hopperWidth**2)
-	shapeIndex = options.shapeIndex if options.model == 'se' else 2.0
-	centres, orientations = scenario.randomPlacement(options.particles, options.halfLengths, shapeIndex, (-half, -half, 0), (half, half, height), rng,
+	shapeIndices = (options.shapeIndex, options.shapeIndex) if options.model == 'se' else (2.0, 2.0)
+	centres, orientations = scenario.randomPlacement(options.particles, options.halfLengths, shapeIndices, (-half, -half, 0), (half, half, height), rng,
 	                                                 gap=0.01 * options.diameter)
 	return [scenario.addParticle(options.model, c, q, options, material) for c, q in zip(centres, orientations)], height
 

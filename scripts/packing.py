@@ -90,7 +90,7 @@ def buildScene(options):
 	])
 	gap = 0.01 * options.diameter
 	height = options.particles * scenario.particleVolume(options) / (GENERATION_FILL * width * width) + 2 * (np.linalg.norm(options.halfLengths) + gap)
-	centres, orientations = scenario.randomPlacement(options.particles, options.halfLengths, options.shapeIndex, (0, 0, 0), (width, width, height), rng, gap)
+	centres, orientations = scenario.randomPlacement(options.particles, options.halfLengths, (options.shapeIndex, options.shapeIndex), (0, 0, 0), (width, width, height), rng, gap)
 	ids = [scenario.addParticle(options.model, centre, orientation, options, material) for centre, orientation in zip(centres, orientations)]
 	O.engines = engines(gravity=(0, 0, -GRAVITY), damping=options.damping, restitution=options.restitution)
 	O.dt = criticalTimeStep()

@@ -247,7 +247,7 @@ def randomOrientation(rng):
 	return Quaternion(w, x, y, z)
 
 
-def randomPlacement(count, half, shapeIndex, lower, upper, rng, gap=0.0, attempts=2000):
+def randomPlacement(count, half, shapeIndices, lower, upper, rng, gap=0.0, attempts=2000):
 	"""Random non-overlapping centres and orientations of `count` identical particles inside a box region.
 
 	Random sequential addition: a candidate gets a uniformly random orientation, then a random centre at which its
@@ -255,7 +255,7 @@ def randomPlacement(count, half, shapeIndex, lower, upper, rng, gap=0.0, attempt
 	particle, the centre distance exceeds the sum of both support extents along the centre line plus `gap` (that
 	plane separates them: a sufficient non-overlap test, tight for side-by-side and end-to-end neighbours).
 
-	:param int count: number of particles; :param half: half-lengths (a, b, c) [m]; :param float shapeIndex: s.
+	:param int count: number of particles; :param half: half-lengths (a, b, c) [m]; :param shapeIndices: (s1, s2).
 	:param lower, upper: corners of the region [m]; :param rng: numpy Generator; :param float gap: clearance [m].
 	:param int attempts: candidates tried per particle before giving up.
 	:return: (centres (count, 3) [m], list of Quaternions).
@@ -268,14 +268,14 @@ def randomPlacement(count, half, shapeIndex, lower, upper, rng, gap=0.0, attempt
 		for _ in range(attempts):
 			orientation = randomOrientation(rng)
 			rotation = np.array(orientation.toRotationMatrix())
-			reach = supportValues(np.repeat(rotation[None], 3, axis=0), half, shapeIndex, np.eye(3)) + gap
+			reach = supportValues(np.repeat(rotation[None], 3, axis=0), half, shapeIndices, np.eye(3)) + gap
 			if np.any(upper - lower <= 2 * reach):
 				continue
 			centre = lower + reach + rng.random(3) * (upper - lower - 2 * reach)
 			offsets = centre - centres[:n]
 			distance = np.linalg.norm(offsets, axis=1)
 			directions = offsets / distance[:, None] if n else offsets
-			clearance = supportValues(rotations[:n], half, shapeIndex, directions) + supportValues(np.repeat(rotation[None], n, axis=0), half, shapeIndex, directions)
+			clearance = supportValues(rotations[:n], half, shapeIndices, directions) + supportValues(np.repeat(rotation[None], n, axis=0), half, shapeIndices, directions)
 			if np.all(distance > clearance + gap):
 				centres[n], rotations[n] = centre, rotation
 				orientations.append(orientation)
@@ -292,17 +292,17 @@ def seedGenerators(seed):
 
 
 def particleFrame(body):
-	"""(R, h, s) of a particle body: the 3x3 local-to-global rotation, the half-lengths [m] along its local axes and
-	its shape index (super-ellipsoid F = sum |x_k/h_k|^s - 1, s1 = s2 = s).
+	"""(R, h, (s1, s2)) of a particle body: the 3x3 local-to-global rotation, the half-lengths [m] along its local axes
+	and its shape indices (F = (|x/a|^s2 + |y/b|^s2)^(s1/s2) + |z/c|^s1 - 1, as :yref:`Superellipsoid`).
 
 	For a super-ellipsoid they are its shape's; for an ms clump they are the ellipsoid it represents, recovered from
 	the clump's exact ellipsoid mass and principal inertia: h_k^2 = 5 (I_i + I_j - I_k) / (2 m).
 	"""
 	rotation = np.array(body.state.ori.toRotationMatrix())
 	if isinstance(body.shape, Superellipsoid):
-		return rotation, np.array(body.shape.halfLengths), float(body.shape.shapeIndices[0])
+		return rotation, np.array(body.shape.halfLengths), tuple(float(x) for x in body.shape.shapeIndices)
 	inertia = np.array(body.state.inertia)
-	return rotation, np.sqrt(5.0 * (inertia.sum() - 2.0 * inertia) / (2.0 * body.state.mass)), 2.0
+	return rotation, np.sqrt(5.0 * (inertia.sum() - 2.0 * inertia) / (2.0 * body.state.mass)), (2.0, 2.0)
 
 
 def particleAxis(body):
@@ -313,23 +313,25 @@ def particleAxis(body):
 	return rotation[:, int(np.argmax(distinct))]
 
 
-def supportValues(rotations, half, shapeIndex, directions):
+def supportValues(rotations, half, shapeIndices, directions):
 	"""Extents [m] of particles from their centres along unit global directions (support function).
 
 	:param rotations: (M, 3, 3) local-to-global rotation matrices; :param half: half-lengths (3,) or (M, 3) [m];
-	:param float shapeIndex: s of F = sum |x_k/h_k|^s - 1; :param directions: (M, 3) unit vectors.
-	:return: (M,) array, the exact support value of the super-ellipsoid with s1 = s2 = s: the L_q norm of (h_k n_k),
-	   n in the local frame, 1/s + 1/q = 1. An ms clump lies inside its ellipsoid (s = 2), so it extends no farther.
+	:param shapeIndices: (s1, s2) of :yref:`Superellipsoid`; :param directions: (M, 3) unit vectors.
+	:return: (M,) array, the exact support value: the surface is the unit sphere of the nested norm
+	   ||(||(x/a, y/b)||_s2, z/c)||_s1, whose dual gives ||(||(a n_x, b n_y)||_q2, c n_z)||_q1 with n in the local frame
+	   and 1/s + 1/q = 1. An ms clump lies inside its ellipsoid (2, 2), so it extends no farther.
 	"""
 	local = np.abs(np.einsum('mji,mj->mi', np.asarray(rotations, dtype=float), np.asarray(directions, dtype=float))) * half
-	q = shapeIndex / (shapeIndex - 1.0)
-	return (local**q).sum(axis=1)**(1.0 / q)
+	q1, q2 = (s / (s - 1.0) for s in shapeIndices)
+	inPlane = (local[:, 0]**q2 + local[:, 1]**q2)**(1.0 / q2)
+	return (inPlane**q1 + local[:, 2]**q1)**(1.0 / q1)
 
 
 def supportExtent(body, direction):
 	"""Extent [m] of the particle body from its centre along a unit global direction (see :func:`supportValues`)."""
-	rotation, half, s = particleFrame(body)
-	return float(supportValues(rotation[None], half, s, np.asarray(direction, dtype=float)[None])[0])
+	rotation, half, indices = particleFrame(body)
+	return float(supportValues(rotation[None], half, indices, np.asarray(direction, dtype=float)[None])[0])
 
 
 def insideParticle(body, points, solid=False):
@@ -344,9 +346,9 @@ def insideParticle(body, points, solid=False):
 			member = O.bodies[memberId]
 			inside |= ((points - np.array(member.state.pos))**2).sum(axis=1) < member.shape.radius**2
 		return inside
-	rotation, half, s = particleFrame(body)
-	local = (points - np.array(body.state.pos)) @ rotation
-	return (np.abs(local / half)**s).sum(axis=1) < 1.0
+	rotation, half, (s1, s2) = particleFrame(body)
+	u = np.abs((points - np.array(body.state.pos)) @ rotation / half)
+	return (u[:, 0]**s2 + u[:, 1]**s2)**(s1 / s2) + u[:, 2]**s1 < 1.0
 
 
 def kineticEnergy(ids):

@@ -4,10 +4,12 @@
 # (a) mass is conserved: discharged + retained = initial to rounding, no particle leaves the box other than through
 #     the orifice, and the time series (hopper.csv) also adds up at every sample;
 # (b) the discharge is steady in mid-discharge: the rates over 20-50 % and 50-80 % of the discharged mass agree
-#     within RATE_STEADY, and the discharged mass never decreases;
+#     within RATE_STEADY of the rate, and the discharged mass never decreases. This small hopper (D0/d = 5) flows
+#     intermittently: the halves differed by 0.26, 0.12, 0.06, 0.12 of the rate over seeds 1-4 (seed 1 is run here),
+#     so RATE_STEADY = 0.35 catches a flow that stops or clogs, not the seeds' scatter;
 # (c) the rate lies within BEVERLOO_BAND of Beverloo's correlation (square-orifice form, C = 0.58, k = 1.5, the
 #     measured bulk density). Beverloo's C and k vary by +-20 % between materials, and this small hopper (600
-#     particles, D0/d = 5) scatters between seeds: rate / Beverloo measured 0.97 to 1.29 over seeds 1-3;
+#     particles, D0/d = 5) scatters between seeds: rate / Beverloo measured 1.00, 1.15, 1.22, 1.32 over seeds 1-4;
 # (d) impossible inputs (an orifice narrower than the particles, a hopper without a bottom ledge) exit non-zero with
 #     a message before any simulation.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioHopper.py
@@ -19,7 +21,7 @@ from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenari
 
 HOPPER = scenarioScript('hopper.py')
 REDUCED = ['--aspect', '1', '--particles', '600', '--hopper-width', '0.08', '--orifice', '0.05']
-RATE_STEADY = 0.15
+RATE_STEADY = 0.35
 """Largest relative difference between the rates over the two halves of the fit range."""
 BEVERLOO_BAND = (0.7, 1.45)
 """Accepted range of dischargeRate / beverlooRate for spheres: the correlation's own spread and the seed scatter above."""
