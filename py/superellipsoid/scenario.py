@@ -324,6 +324,8 @@ def supportValues(rotations, half, shapeIndices, directions):
 	"""
 	local = np.abs(np.einsum('mji,mj->mi', np.asarray(rotations, dtype=float), np.asarray(directions, dtype=float))) * half
 	q1, q2 = (s / (s - 1.0) for s in shapeIndices)
+	if q1 == q2:  # the same norm unnested: the placements (and so the published runs) of s1 = s2 stay bit for bit
+		return (local**q1).sum(axis=1)**(1.0 / q1)
 	inPlane = (local[:, 0]**q2 + local[:, 1]**q2)**(1.0 / q2)
 	return (inPlane**q1 + local[:, 2]**q1)**(1.0 / q1)
 
