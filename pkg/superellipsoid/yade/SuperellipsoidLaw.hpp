@@ -129,7 +129,9 @@ public:
 		"restitution (a new contact joins its group at once); (2) each particle's contacts with facets, so that a new facet "
 		"contact in the plane of the previous one (a flat contact crossing the edge shared by two coplanar facets) keeps its "
 		"shear force and rolling moment. ``superellipsoid.engines()`` places it after the interaction loop. Serial and in "
-		"the interactions' order, so the result does not depend on the number of threads.");
+		"the interactions' order, so the result does not depend on the number of threads. The record is not saved: in the "
+		"first step after ``O.load`` (or after adding the engine) clump-member contacts are damped as single contacts and "
+		"no facet history is handed over.");
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(ContactBookkeeper);
