@@ -11,7 +11,7 @@ The same ellipsoid as a clump of 9 spheres with the exact ellipsoid mass and ine
 (0.02, 0.01, 0.01), 9)``. Scenario helpers (options, results, VTK) are in ``superellipsoid.scenario``.
 """
 from .bodies import setAngularVelocity, superellipsoid, superellipsoidShape
-from .engines import criticalTimeStep, engines, hertzContactTime, linearContactTime, rayleighTimeStep
+from .engines import criticalTimeStep, engines, hertzContactTime, linearContactTime
 from .multisphere import multisphere, multisphereMembers, multisphereShapeError
 
-__all__ = ['superellipsoid', 'superellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep', 'hertzContactTime', 'linearContactTime', 'rayleighTimeStep', 'multisphere', 'multisphereMembers', 'multisphereShapeError']
+__all__ = ['superellipsoid', 'superellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep', 'hertzContactTime', 'linearContactTime', 'multisphere', 'multisphereMembers', 'multisphereShapeError']

@@ -76,13 +76,6 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	]
 
 
-def rayleighTimeStep(size, density, young, poisson):
-	"""Rayleigh-wave time step [s] for a particle of characteristic size [m] (smallest half-length or radius), density
-	[kg/m^3], Young's modulus [Pa] and Poisson's ratio: pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E/(2(1+nu))."""
-	shear = young / (2 * (1 + poisson))
-	return math.pi * size * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
-
-
 def hertzContactTime(mass, radius, effectiveYoung, velocity, flatWidths=None):
 	"""Duration [s] of an undamped Hertzian impact: reduced mass [kg], Hertz radius R* [m], E* [Pa], normal impact
 	velocity [m/s]. With `flatWidths` (w1, w2) [m] the contact is between flat faces of those half-widths, where the
@@ -126,7 +119,6 @@ def _contactDuration(carrier, surfaces, velocity, law):
 	through the stiffest of its `surfaces` (super-ellipsoid or sphere bodies: itself, or a clump's members); the members
 	of a clump that touch a plane together act in parallel (n springs: k -> n k; n Hertz contacts: E* -> n E*)."""
 	mass = 0.5 * carrier.state.mass
-	parallel = 1
 	if law is not None and law.linear:
 		duration = linearContactTime(mass, law.normalStiffness)
 		exponent = -0.5
@@ -137,8 +129,7 @@ def _contactDuration(carrier, surfaces, velocity, law):
 			durations.append(hertzContactTime(mass, 0.5 * radius if radius else None, s.mat.young / (2 * (1 - s.mat.poisson**2)), velocity, flatWidths))
 		duration = min(durations)
 		exponent = -0.4
-	if carrier.isClump:
-		parallel = _membersOnAPlane(carrier, 3 * 0.34 * velocity * duration)  # within 3 x the peak overlap 0.34 v t_c of one Hertz contact
+	parallel = _membersOnAPlane(carrier, 3 * 0.34 * velocity * duration) if carrier.isClump else 1  # within 3 peak overlaps (0.34 v t_c)
 	return duration * parallel**exponent
 
 

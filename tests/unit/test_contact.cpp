@@ -479,7 +479,6 @@ TEST(Fallback, NeverReportsAGapBetweenOverlappingBodies)
 			EXPECT_LT(gauge(rod, toLocal(p1, c.contactPoint)), 1.05) << "s=" << k.s;
 			EXPECT_LT(gauge(rod, toLocal(p2, c.contactPoint)), 1.05) << "s=" << k.s;
 		}
-		EXPECT_EQ(centreLineContact(rod, p1, rod, p2).depth, separatingAxisContact(rod, p1, rod, p2).depth);
 	}
 }
 

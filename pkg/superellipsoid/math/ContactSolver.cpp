@@ -493,11 +493,6 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 	return c;
 }
 
-ContactPoint centreLineContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2)
-{
-	return separatingAxisContact(s1, p1, s2, p2, Vec3::Zero());
-}
-
 ContactPoint superellipsoidPlane(const ShapeParams& s, const Pose& p, const Vec3& planePoint, const Vec3& planeNormal)
 {
 	const Mat3   R = p.orientation.toRotationMatrix();

@@ -65,10 +65,6 @@ ContactPoint superellipsoidPair(
 // depth/2 normal (not on the surfaces). `converged` stays true, iterations 0.
 ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& hintAxis = Vec3::Zero());
 
-// Former fallback (the overlap along the centre line, which reports a gap when long bodies cross end to end): now
-// separatingAxisContact without a hint, whose candidate axes include the centre line. Kept for existing callers.
-ContactPoint centreLineContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2);
-
 // A super-ellipsoid (body 2) against the plane through planePoint with unit normal planeNormal, the half-space behind
 // the plane being solid; body 1 is the plane. Deepest point = support point along -planeNormal; depth measured along
 // planeNormal; contactPoint = the deepest point; normal = planeNormal.

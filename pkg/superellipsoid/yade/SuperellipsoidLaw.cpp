@@ -57,7 +57,6 @@ namespace {
 
 	// Mass of the body that moves: a clump member's clump carries the mass.
 	const Body& massCarrier(const shared_ptr<Body>& b, Scene* scene) { return b->isClumpMember() ? *Body::byId(b->clumpId, scene) : *b; }
-
 }
 
 void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& interaction)

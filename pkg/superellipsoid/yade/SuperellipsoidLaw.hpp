@@ -101,9 +101,9 @@ public:
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
-		"Contact law of super-ellipsoids: Hertz-Mindlin no-slip (F_n = 4/3 E* sqrt(R*) delta^1.5, k_s = 8 G* sqrt(R* delta)) or "
+		"Contact law of super-ellipsoids: Hertz-Mindlin no-slip (F_n = 4/3 E* sqrt(R*) delta^1.5, k_s = 8 G* sqrt(a b)) or "
 		"linear spring-dashpot per :yref:`SuperellipsoidPhys.linear`, viscous damping c = 2 beta sqrt(m* k) in both directions, "
-		"Coulomb friction, optional rolling resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`. The mass m* is the reduced mass "
+		"Coulomb friction, optional rolling resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`, a b = :yref:`SuperellipsoidGeom.contactRadius` delta. The mass m* is the reduced mass "
 		"of the two bodies, a clump member's being its clump's; when several contacts join the same two bodies (members of a clump, "
 		"see :yref:`ContactBookkeeper`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
 		"group has the requested restitution. A new contact of a particle with a facet takes over the shear history of its "
