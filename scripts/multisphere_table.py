@@ -1,31 +1,25 @@
 """Shape error of the multi-sphere approximation of the paper's spheroids (You & Zhao 2018).
 
 Spheroids with half-lengths (1, 1, alpha): alpha < 1 oblate, alpha > 1 prolate (symmetry axis z). Runs with
-plain Python 3 and numpy (no YADE): ``python3 scripts/multisphere_table.py`` (about a minute).
+plain Python 3 and numpy (no YADE): ``/usr/bin/python3 scripts/multisphere_table.py`` (about two minutes); the
+package is taken from this checkout, else from PYTHONPATH.
 """
-import importlib.util
 import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+from superellipsoid.multisphere import multisphereShapeError  # noqa: E402 (after the path of this checkout's package)
 
 ASPECT_RATIOS = (0.5, 0.67, 1.5, 2.0, 2.5, 3.0)
 SPHERE_COUNTS = (1, 3, 5, 9, 17)
 
 
-def loadMultisphereModule():
-	"""superellipsoid/multisphere.py loaded by path: the package's __init__ needs YADE, this module does not."""
-	path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py', 'superellipsoid', 'multisphere.py')
-	spec = importlib.util.spec_from_file_location('multisphere', path)
-	module = importlib.util.module_from_spec(spec)
-	spec.loader.exec_module(module)
-	return module
-
-
 def main():
-	multisphere = loadMultisphereModule()
 	print('| alpha | N | volume error | Hausdorff / c | ellipsoid->clump / c | clump->ellipsoid / c | clump alpha |')
 	print('|---:|---:|---:|---:|---:|---:|---:|')
 	for alpha in ASPECT_RATIOS:
 		for n in SPHERE_COUNTS:
-			error = multisphere.multisphereShapeError((1.0, 1.0, alpha), n)
+			error = multisphereShapeError((1.0, 1.0, alpha), n)
 			extents = error['halfExtents']
 			print('| %.2f | %d | %+.2f %% | %.4f | %.4f | %.4f | %.3f |' % (alpha, n, 100 * error['volumeError'], error['hausdorff'], error['ellipsoidToClump'],
 			                                                           error['clumpToEllipsoid'], extents[2] / extents[0]),

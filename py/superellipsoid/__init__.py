@@ -9,9 +9,27 @@ Inside yade::
 
 The same ellipsoid as a clump of 9 spheres with the exact ellipsoid mass and inertia: ``multisphere((0.1, 0, 0.05),
 (0.02, 0.01, 0.01), 9)``. Scenario helpers (options, results, VTK) are in ``superellipsoid.scenario``.
+
+The package also imports in plain Python 3 with numpy (no YADE): the multi-sphere geometry (``multisphereMembers``,
+``multisphereShapeError``) works there; the names that need YADE then raise ImportError when used.
 """
-from .bodies import setAngularVelocity, superellipsoid, superellipsoidShape
-from .engines import criticalTimeStep, engines, hertzContactTime, linearContactTime
 from .multisphere import multisphere, multisphereMembers, multisphereShapeError
 
-__all__ = ['superellipsoid', 'superellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep', 'hertzContactTime', 'linearContactTime', 'multisphere', 'multisphereMembers', 'multisphereShapeError']
+_NEED_YADE = ('superellipsoid', 'superellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep', 'hertzContactTime', 'linearContactTime')
+"""Public names defined by the modules that import YADE (bodies, engines)."""
+
+__all__ = list(_NEED_YADE) + ['multisphere', 'multisphereMembers', 'multisphereShapeError']
+
+try:
+	from .bodies import setAngularVelocity, superellipsoid, superellipsoidShape
+	from .engines import criticalTimeStep, engines, hertzContactTime, linearContactTime
+except ModuleNotFoundError as error:
+	if error.name != 'yade':
+		raise
+	_WITHOUT_YADE = error
+
+	def __getattr__(name):
+		"""The YADE-dependent names, outside YADE: a clear ImportError instead of a missing attribute."""
+		if name in _NEED_YADE:
+			raise ImportError("superellipsoid.%s needs YADE (run the script with yade): %s" % (name, _WITHOUT_YADE))
+		raise AttributeError("module %r has no attribute %r" % (__name__, name))

@@ -13,39 +13,43 @@ Only :func:`multisphere` imports YADE (when called), so the geometry can be used
 Construction
 ------------
 Sort the half-lengths a >= b >= c (a along the ellipsoid's longest local axis, b along the middle one; equal
-half-lengths keep their local-axis order). The centres of the largest spheres inscribed in an ellipsoid lie on its
-*medial set*: in the plane of the two longest axes, the region x^2/A^2 + y^2/B^2 <= 1 with A = (a^2-c^2)/a and
-B = (b^2-c^2)/b (a segment |x| <= A on the long axis when b = c). Every member sphere is centred on that set at
-normalised coordinates (u, v) = (x/A, y/B) and has the largest inscribed radius there, i.e. the distance from its
-centre to the ellipsoid surface::
-
-    r(u, v) = c * sqrt(1 - (1 - c^2/a^2) u^2 - (1 - c^2/b^2) v^2),
-
-so each member touches the ellipsoid from inside; members on the boundary u^2 + v^2 = 1 touch it in the plane of
-the two long axes, the one at u = +-1 touches the poles +-a with the osculating radius c^2/a, the central one
-(radius c) touches the extremes +-c (and, when b = c, the whole equator).
-
-Layouts (the positions along the long axis follow the spacing rule below):
+half-lengths keep their local-axis order). All members are centred in the plane of the two longest axes.
 
 * N = 1: the volume-equivalent sphere, radius (abc)^(1/3), at the centre (it is not inscribed).
-* b = c (one long axis, prolate): a chain on the long axis, symmetric about the centre, end members at u = +-1.
-  Odd N has a member at the centre; even N has none and then misses the equator by c - r(u_1, 0).
-* b > c (oblate a = b > c, or triaxial): a central member when N is odd, the other 2M members on K concentric
-  rings (u, v) = rho_k (cos phi, sin phi) with phi = 2 pi j / n_k. The ring counts n_k are even (so the layout is
-  mirror-symmetric about both long axes), roughly proportional to the ring radius, and the outer ring (rho = 1)
-  holds a multiple of 4 members when 2M >= 4, so that it reaches +-a and +-b; K is the integer nearest to the
-  solution of pi K (K + 1) = 2M (rings as dense radially as around their circumference).
+* b = c (one long axis, prolate): a chain of *inscribed* spheres on the long axis. The centres of the largest
+  spheres inscribed in the spheroid lie on the segment |x| <= A = (a^2-c^2)/a; at normalised position u = x/A the
+  largest inscribed radius (the distance to the surface) is r(u) = c sqrt(1 - (1 - c^2/a^2) u^2), so each member
+  touches the surface from inside, the end members at u = +-1 touch the poles +-a with the osculating radius
+  c^2/a and the central one (radius c) touches the whole equator. Symmetric about the centre; odd N has a member
+  at the centre, even N has none and then misses the equator by c - r(u_1).
+* b > c (oblate a = b > c, or triaxial): a central member of radius c when N is odd and the other 2M members on
+  K concentric rings at angles phi = 2 pi j / n_k. A ring member centred at distance s from the centre, in a
+  direction where the rim (the ellipsoid's outline in the plane) lies at distance R, has the ellipsoid's *local
+  half-thickness* there times a scale lambda: r = lambda c sqrt(1 - s^2/R^2); the outer ring's members reach the
+  rim (s + r = R), the inner rings are at the spacing rule's fractions of that s. Inscribed spheres leave a flat
+  ellipsoid mostly empty between the rings (17 inscribed spheres missed 21 % of the volume at aspect 0.5); spheres
+  of the local thickness fill it and stick out a little where the surface slopes. lambda = 1 unless the union of
+  the members then holds more than the ellipsoid's volume; lambda < 1 is then set (bisection, volume quadrature of
+  THICKNESS_VOLUME_GRID lines per side) so that the volumes are equal. Measured against the inscribed rings
+  (``scripts/multisphere_table.py``): at aspect 0.5 and N = 17 the volume error went from -21 % to -1.2 % and the
+  Hausdorff distance from 0.52 c to 0.15 c, and both errors decrease with N for the flat shapes of the table.
+  Ring counts: even (so the layout is mirror-symmetric about both long axes), roughly proportional to the ring
+  radius, K the integer nearest to the solution of pi K (K + 1) = 2M; when a > b the outer ring holds a multiple
+  of 4 members (2M >= 4) so that it reaches +-a and +-b (a spheroid's ring has no preferred direction and keeps
+  its proportional count: 6 + 10 gave a smaller Hausdorff distance than 4 + 12 for 17 members at aspects 0.5
+  and 0.67).
 * a = b = c (a sphere) with N > 1 is refused: one sphere represents it exactly.
 
 Spacing rule: the positive positions along the long axis (chain) or the ring radii are equally spaced in the
-normalised medial coordinate, ending at 1 (the member touching the pole): j/k for j = 0..k with a central member,
-(j - 1/2)/(k - 1/2) for j = 1..k without one. Of the power maps u = (j/k)^p with p = 0.8 ... 2 (denser near the
-poles for p < 1), p = 1 gave the smallest surface deviation for most of the paper's shapes with N >= 9; so did
-the ring-count rule above among the alternatives tried (more, thinner rings). With N = 3 (and N = 5 when b > c)
-the end members, of radius c^2/a, do not overlap the central one when a is much larger than c.
+normalised medial coordinate, ending at 1 (the member touching the pole or the rim): j/k for j = 0..k with a
+central member, (j - 1/2)/(k - 1/2) for j = 1..k without one. Of the power maps u = (j/k)^p with p = 0.8 ... 2
+(denser near the poles for p < 1), p = 1 gave the smallest surface deviation for most of the paper's prolate
+shapes with N >= 9. With N = 3 (and N = 5 when b > c) the end members do not overlap the central one when a is
+much larger than c.
 
-Whenever all six extremes +-a, +-b, +-c are reached (N odd >= 3 for b = c, N odd >= 5 for b > c), the clump's
-axis-aligned extents are the ellipsoid's. Members are inscribed up to rounding (relative 1e-12).
+The clump's axis-aligned extents are the ellipsoid's along +-a (always) and +-c (odd N); along +-b too for
+prolate chains of odd N >= 3 and for triaxial rings of odd N >= 5. Prolate chains are inscribed up to rounding
+(relative 1e-12).
 
 YADE clump machinery (YADE 2023.02a: core/Clump.cpp, py/wrapper/yadeWrapper.cpp)
 ------------------------------------------------------------------------------
@@ -84,6 +88,7 @@ centroid is the ellipsoid's centre) and then replaces YADE's frame and values:
 * mass: the ellipsoid's; ``Body.aspherical`` is set (unless the ellipsoid is a sphere), also for one member;
   ``refPos``/``refOri`` are set to the final position and orientation.
 """
+import functools
 import itertools
 import math
 import numbers
@@ -98,6 +103,13 @@ FRAME_TOLERANCE = 1e-9
 by aligning the frame with the ellipsoid's axes, largest off-diagonal term of the ellipsoid's inertia tensor in
 the frame (relative to the largest moment). YADE's frame itself is only accurate to about 1e-16 (d/L)^2 rad for a
 clump of size L at a distance d from the origin (the inertia is summed about the origin, then shifted)."""
+
+
+THICKNESS_VOLUME_GRID = 150
+"""Lines per side of the volume quadrature that sets the ring members' scale (relative error ~1e-4)."""
+
+MIN_THICKNESS_SCALE = 0.7
+"""Smallest scale of the ring members' radii relative to the local half-thickness (the bisection's lower end)."""
 
 
 def multisphereMembers(halfLengths, nSpheres):
@@ -117,12 +129,11 @@ def multisphereMembers(halfLengths, nSpheres):
 		raise ValueError("a sphere (equal half-lengths %r) is represented exactly by nSpheres=1, got nSpheres=%d" % (tuple(h), n))
 	axes = np.argsort(-h, kind='stable')
 	a, b, c = h[axes]
-	uv = _chainLayout(n) if b == c else _ringLayout(n)
-	radii = c * np.sqrt(np.maximum(0.0, 1.0 - (1.0 - (c / a)**2) * uv[:, 0]**2 - (1.0 - (c / b)**2) * uv[:, 1]**2))
+	inPlane, radii = _chainMembers(a, c, n) if b == c else _ringMembers(a, b, c, n)
 	centres = np.zeros((n, 3))
-	centres[:, axes[0]] = (a * a - c * c) / a * uv[:, 0]
-	centres[:, axes[1]] = (b * b - c * c) / b * uv[:, 1]
-	return centres, radii
+	centres[:, axes[0]] = inPlane[:, 0]
+	centres[:, axes[1]] = inPlane[:, 1]
+	return centres, radii.copy()
 
 
 def multisphere(center, halfLengths, nSpheres, orientation=(1, 0, 0, 0), material=-1, fixed=False, color=None):
@@ -211,7 +222,9 @@ def multisphereShapeError(halfLengths, nSpheres, volumeGrid=600, surfaceGrid=(90
 
 	Distances from the ellipsoid to the clump use the signed distance of a union of spheres, min_i(|p-c_i|-r_i),
 	exact for points outside the clump, which all ellipsoid points are (up to rounding) when the members are
-	inscribed (N >= 2) or when there is a single member.
+	inscribed (prolate chains) or when there is a single member; where ring members of a flat ellipsoid stick out,
+	an ellipsoid point inside the clump counts with its depth in the deepest member, a lower bound of its distance
+	to the clump's surface (the exposed clump surface's distance to the ellipsoid, ``clumpToEllipsoid``, is exact).
 	"""
 	h = _halfLengths(halfLengths)
 	centres, radii = multisphereMembers(h, nSpheres)
@@ -302,16 +315,65 @@ def _levelPositions(nLevels, withCentre):
 	return (np.arange(1, nLevels + 1) - 0.5) / (nLevels - 0.5)
 
 
-def _chainLayout(n):
-	"""Normalised medial coordinates (n, 2) of a chain of n >= 2 members on the long axis (v = 0)."""
+def _chainMembers(a, c, n):
+	"""Centres (n, 2) in the plane of the long axes [m] and radii (n,) [m] of a chain of n >= 2 inscribed members
+	on the long axis a of a prolate spheroid (a > b = c)."""
 	u = _levelPositions(n // 2, withCentre=n % 2 == 1)
 	u = np.concatenate([-u[::-1], u[1:] if n % 2 == 1 else u])
-	return np.column_stack([u, np.zeros_like(u)])
+	radii = c * np.sqrt(np.maximum(0.0, 1.0 - (1.0 - (c / a)**2) * u**2))
+	return np.column_stack([(a * a - c * c) / a * u, np.zeros_like(u)]), radii
 
 
-def _ringLayout(n):
-	"""Normalised medial coordinates (n, 2) of a central member (if n is odd) and concentric rings (n >= 2)."""
-	counts = _ringCounts(n - n % 2)
+@functools.lru_cache(maxsize=64)
+def _ringMembers(a, b, c, n):
+	"""Centres (n, 2) in the plane of the long axes [m] and radii (n,) [m] of the ring layout of a flat ellipsoid
+	(a >= b > c): members of the ellipsoid's local half-thickness, see the module docstring."""
+	directions = _ringLayout(n, reachBothAxes=a > b)
+	rho = np.linalg.norm(directions, axis=1)
+	onRing = rho > 0
+	unit = np.divide(directions, rho[:, None], out=np.zeros_like(directions), where=onRing[:, None])
+	rim = np.full(n, a)
+	rim[onRing] = 1.0 / np.sqrt((unit[onRing, 0] / a)**2 + (unit[onRing, 1] / b)**2)
+
+	def members(scale):
+		radial = np.zeros(n)
+		radial[onRing] = rho[onRing] * _rimReachingPosition(rim[onRing], scale * c)
+		radii = np.where(onRing, scale * c * np.sqrt(np.maximum(0.0, 1.0 - (radial / rim)**2)), c)
+		return unit * radial[:, None], radii
+
+	volume = _ellipsoidVolume(np.array([a, b, c]))
+	overfill = lambda scale: _unionVolume(*_asCentres(*members(scale)), np.array([a, b, c]), THICKNESS_VOLUME_GRID)[0] / volume - 1.0
+	scale = 1.0 if overfill(1.0) <= 0.0 else _bisect(overfill, MIN_THICKNESS_SCALE, 1.0)
+	return members(scale)
+
+
+def _rimReachingPosition(rim, halfThickness):
+	"""Radial position s in [0, rim) [m] where a member of radius halfThickness * sqrt(1 - (s/rim)^2) centred at
+	s reaches the rim: s + halfThickness sqrt(1 - (s/rim)^2) = rim (s = rim - halfThickness for a thin rim)."""
+	lower, upper = np.zeros_like(rim), rim.copy()
+	for _ in range(60):
+		s = 0.5 * (lower + upper)
+		beyond = s + halfThickness * np.sqrt(np.maximum(0.0, 1.0 - (s / rim)**2)) > rim
+		lower, upper = np.where(beyond, lower, s), np.where(beyond, s, upper)
+	return 0.5 * (lower + upper)
+
+
+def _asCentres(inPlane, radii):
+	"""3D centres (n, 3) with the in-plane coordinates on the two longest axes (x, y) and the radii, for _unionVolume."""
+	return np.column_stack([inPlane, np.zeros(len(radii))]), radii
+
+
+def _bisect(function, lower, upper, iterations=30):
+	"""Root of an increasing function on [lower, upper] with function(lower) < 0 < function(upper), by bisection."""
+	for _ in range(iterations):
+		middle = 0.5 * (lower + upper)
+		lower, upper = (lower, middle) if function(middle) > 0.0 else (middle, upper)
+	return 0.5 * (lower + upper)
+
+
+def _ringLayout(n, reachBothAxes):
+	"""Normalised in-plane coordinates (n, 2) of a central member (if n is odd) and concentric rings (n >= 2)."""
+	counts = _ringCounts(n - n % 2, reachBothAxes)
 	rho = _levelPositions(len(counts), withCentre=n % 2 == 1)
 	points = [np.zeros((1, 2))] if n % 2 == 1 else []
 	for ringRadius, count in zip(rho[n % 2:], counts):
@@ -320,15 +382,18 @@ def _ringLayout(n):
 	return np.concatenate(points)
 
 
-def _ringCounts(nOnRings):
+def _ringCounts(nOnRings, reachBothAxes):
 	"""Even member counts of the rings, innermost first, summing to the even number nOnRings >= 2.
 
-	K rings with pi K (K + 1) ~ nOnRings; ring k gets a share proportional to k; the outer ring's count is rounded
-	to a multiple of 4 (when nOnRings >= 4) so that it contains the points on both long axes.
+	K rings with pi K (K + 1) ~ nOnRings; ring k gets a share proportional to k. With reachBothAxes (a > b) the outer
+	ring's count is rounded to a multiple of 4 (when nOnRings >= 4) so that it contains the points on both long axes;
+	a spheroid's ring (a = b) has no preferred direction and keeps its proportional share.
 	"""
 	if nOnRings < 4:
 		return [nOnRings]
 	nRings = max(1, round((math.sqrt(1.0 + 4.0 * nOnRings / math.pi) - 1.0) / 2.0))
+	if not reachBothAxes:
+		return _apportionPairs(nOnRings // 2, nRings)
 	outer = min(4 * max(1, round(nOnRings / (nRings + 1) / 2.0)), 4 * (nOnRings // 4))
 	innerPairs = (nOnRings - outer) // 2
 	nInner = min(max(1, nRings - 1), innerPairs)

@@ -1,4 +1,5 @@
-# Multi-sphere construction: members inscribed, extremes reached, symmetric layout, shape error decreasing with N.
+# Multi-sphere construction: prolate chains inscribed, flat rings of the local half-thickness reaching the rim, extremes
+# reached, symmetric layout, shape error decreasing with N.
 #   from the repository root: PYTHONPATH=py yade -n -x tests/checks/checkMultisphereGeometry.py
 import math
 
@@ -23,8 +24,21 @@ def isProlate(h):
 
 
 def reachesAllExtremes(h, n):
-	"""The counts for which the documented construction touches +-a, +-b, +-c."""
+	"""The counts for which the documented construction touches +-a, +-b, +-c (a spheroid's ring has no preferred
+	direction in its plane: +-b is reached only by outer rings of 4k members, so only +-a and +-c are checked)."""
 	return n % 2 == 1 and n >= (3 if isProlate(h) else 5)
+
+
+def halfThickness(h, centres):
+	"""The ellipsoid's half-thickness along its shortest axis at the members' centres (in the long axes' plane)."""
+	shortest = int(np.argmin(h))
+	inPlane = [i for i in range(3) if i != shortest]
+	return h[shortest] * np.sqrt(np.maximum(0.0, 1.0 - ((centres[:, inPlane] / h[inPlane])**2).sum(axis=1)))
+
+
+def rimDistance(h, centres):
+	"""Distance from the centre to the ellipsoid's rim (in the long axes' plane) along each member's direction."""
+	return np.linalg.norm(centres, axis=1) / np.sqrt(((centres / h)**2).sum(axis=1))
 
 
 # the point-to-ellipsoid distance: exact values, and never above a dense surface sampling
@@ -54,16 +68,25 @@ for name, h in SHAPES.items():
 		if n == 1:
 			check(abs(radii[0] - (a * b * c)**(1 / 3)) < 1e-15, label + 'not the volume-equivalent sphere')
 			continue
-		slack = distanceToEllipsoidSurface(centres, h) - radii
-		check(slack.min() > -1e-12 * max(h), label + 'a member sticks out of the ellipsoid by %g' % -slack.min())
-		check(np.abs(slack).max() < 1e-12 * max(h), label + 'a member does not touch the ellipsoid (largest inscribed sphere)')
 		halfExtents = (np.abs(centres) + radii[:, None]).max(axis=0)
-		if reachesAllExtremes(h, n):
-			check(np.allclose(halfExtents, h, rtol=1e-12), label + 'extents %s, expected %s' % (halfExtents, h))
 		check(np.isclose(halfExtents.max(), a, rtol=1e-12), label + 'the poles +-a are not reached')
-		check(np.isclose(radii.min(), c * c / a, rtol=1e-12), label + 'the end member is not the osculating sphere c^2/a')
 		if n % 2 == 1:
 			check(np.isclose(radii.max(), c, rtol=1e-12), label + 'no central member of radius c')
+		if reachesAllExtremes(h, n):
+			expected = np.where(np.array(h) == c, c, a) if a == b else h
+			reached = halfExtents if a > b else np.where(np.array(h) == c, halfExtents, halfExtents.max())
+			check(np.allclose(reached, expected, rtol=1e-12), label + 'extents %s, expected %s' % (halfExtents, h))
+		if isProlate(h):
+			slack = distanceToEllipsoidSurface(centres, h) - radii
+			check(slack.min() > -1e-12 * max(h), label + 'a member sticks out of the ellipsoid by %g' % -slack.min())
+			check(np.abs(slack).max() < 1e-12 * max(h), label + 'a member does not touch the ellipsoid (largest inscribed sphere)')
+			check(np.isclose(radii.min(), c * c / a, rtol=1e-12), label + 'the end member is not the osculating sphere c^2/a')
+			continue
+		onRing = np.linalg.norm(centres, axis=1) > 0
+		scale = radii[onRing] / halfThickness(np.array(h), centres[onRing])
+		check(np.ptp(scale) < 1e-12 and 0.7 <= scale[0] <= 1.0 + 1e-12, label + 'ring radii are not one scale in [0.7, 1] of the local half-thickness: %s' % scale)
+		rimGap = rimDistance(np.array(h), centres[onRing]) - (np.linalg.norm(centres[onRing], axis=1) + radii[onRing])
+		check(np.abs(rimGap).min() < 1e-12 * max(h), label + 'no ring member reaches the rim: gap %g' % np.abs(rimGap).min())
 
 # shape error: exact for one sphere, decreasing with N
 h = np.array((2.0, 1.0, 1.0))
@@ -78,7 +101,7 @@ for name in ('prolate x', 'oblate', 'triaxial'):
 	for n in (3, 9, 17):
 		error = multisphereShapeError(SHAPES[name], n, volumeGrid=100, surfaceGrid=(16, 32))
 		print('%-10s N=%2d volume error %+.4f, Hausdorff %.4f c, aspect ratio %.3f' % (name, n, error['volumeError'], error['hausdorff'], error['aspectRatio']))
-		check(error['volumeError'] <= 1e-3, '%s N=%d: inscribed clump with a volume above the ellipsoid\'s' % (name, n))
+		check(error['volumeError'] <= 2e-3, '%s N=%d: clump volume above the ellipsoid\'s (members inscribed or rings scaled to at most its volume)' % (name, n))
 		if previous is not None:
 			check(error['hausdorff'] < previous['hausdorff'], '%s: Hausdorff distance not decreasing from N=%d to %d' % (name, previous['nSpheres'], n))
 			check(abs(error['volumeError']) < abs(previous['volumeError']), '%s: volume error not decreasing from N=%d to %d' % (name, previous['nSpheres'], n))
