@@ -1,5 +1,5 @@
 # -*- coding: utf-8
-"""Cost of one contact detection of super-ellipsoid pairs against YADE's sphere-sphere contacts (issue 3).
+"""Cost of one contact detection of super-ellipsoid pairs against YADE's sphere-sphere contacts.
 
 Run (a benchmark that prints figures; it checks nothing):
 
@@ -34,7 +34,7 @@ Python also evicts the loop's data from the caches, as the other engines of a re
 deepest-point solves) and per solve (half of it); they count every Newton call (near pairs without contact too).
 
 Modes and kinds are alternated (A B A B ...) ``--repeats`` times; medians are reported. Output: a table on stdout and
-``<out>/bench_contacts.json``. Targets (issue 3): warm ellipsoid <= 10x sphere-sphere per contact, <= 30x for
+``<out>/bench_contacts.json``. Targets: warm ellipsoid <= 10x sphere-sphere per contact, <= 30x for
 indices up to 8; mean warm Newton iterations <= 3 per solve.
 """
 import argparse

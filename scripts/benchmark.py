@@ -1,5 +1,5 @@
 # -*- coding: utf-8
-"""Cost of a dense flowing bed of prolate ellipsoids: super-ellipsoids against multi-spheres and spheres (issue 6).
+"""Cost of a dense flowing bed of prolate ellipsoids: super-ellipsoids against multi-spheres and spheres.
 
 Run (a benchmark that prints figures; it checks nothing):
 
@@ -29,7 +29,7 @@ Figures per model and size (steps run by O.step() in a loop, timed by time.perf_
 interactions, walls included; for ms the member-sphere contacts), contacts per particle, the share of the collider,
 InteractionLoop and NewtonIntegrator (O.timingEnabled), Newton iterations (per pair of solves) and failures for se,
 ratios to se; machine (lscpu), date, yade's thread count, command. JSON: ``<out>/benchmark-<date>[-jN].json``;
-a markdown table on stdout. Targets (issue 6): se per simulated second <= ms5; se >= 3x cheaper than ms17 (per
+a markdown table on stdout. Targets: se per simulated second <= ms5; se >= 3x cheaper than ms17 (per
 simulated second); se per step <= 5x spheres; se cost per particle-step at the largest size within 1.5x of the
 smallest; -j2 >= 1.6x faster than -j1 for se (``--compare-threads``).
 """

@@ -13,6 +13,13 @@ reference value of each quantity: the se run of the case, or a user-supplied val
 Outputs in --out: ``comparison.md`` (one table per case: value, difference and relative difference of every
 quantity, particles, steps, wall time [s] and time per step [ms]), ``comparison.csv`` (one row per case, model and
 quantity), ``<quantity>.png`` (values and differences per case and model) and ``timing.png`` (time per step).
+With ``--study`` (the output of scripts/study.py: runs over aspect ratios and seeds) the seeds are replicates and
+the outputs are instead ``study.md`` and ``study.csv`` (per aspect ratio and model: mean, seed-to-seed standard deviation
+and number of seeds of each quantity; the deviation of each clump model from the super-ellipsoid in units of the
+super-ellipsoid's seed scatter, (mean_ms - mean_se) / sd_se), ``study-<quantity>.png`` (mean +- sd against the
+aspect ratio per model; the hopper's figure has Beverloo's rate beside it) and ``study-cost.png`` (wall time per
+run and per simulated second).
+
 Needs Python 3 only (no YADE, no numpy); the plots need matplotlib (Debian's /usr/bin/python3 has it, as has
 ``yade -n -x scripts/compare.py ...``), without it they are skipped.
 """
@@ -196,12 +203,131 @@ def plotTiming(path, cases):
 	plt.close(figure)
 
 
+STUDY_QUANTITIES = {
+        'packing': ('packingFraction', 'packingFractionCentral', 'coordinationNumber', 'coordinationNumberCentral', 'orderParameter'),
+        'drum': ('angleOfRepose', 'torque'),
+        'hopper': ('dischargeRate', 'beverlooRate', 'rateRatio', 'bulkDensity'),
+}
+"""The quantities tabulated and plotted against the aspect ratio, per scenario."""
+
+
+def _meanAndSpread(values):
+	"""(mean, sample standard deviation or None for one value, count) of the non-missing finite values."""
+	values = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)]
+	if not values:
+		return None, None, 0
+	mean = sum(values) / len(values)
+	spread = math.sqrt(sum((v - mean)**2 for v in values) / (len(values) - 1)) if len(values) > 1 else None
+	return mean, spread, len(values)
+
+
+def studyRows(runs):
+	"""Per scenario, aspect ratio, model and quantity (STUDY_QUANTITIES and the cost): mean, sd, seeds, and the
+	deviation from se in units of se's seed scatter."""
+	groups = {}
+	for run in runs:
+		key = (run.get('scenario', ''), run['inputs']['aspect'], modelLabel(run))
+		groups.setdefault(key, []).append(run)
+	rows = []
+	for (scenarioName, aspect, model), group in sorted(groups.items(), key=lambda item: (item[0][0], item[0][1], modelOrder(item[0][2]))):
+		cost = {'wallTime': [r['wallTime'] for r in group], 'wallPerSimulatedSecond': [r['wallTime'] / (r['steps'] * r['measured']['timeStep']) for r in group]}
+		for quantity in STUDY_QUANTITIES.get(scenarioName, ()) + tuple(cost):
+			values = cost[quantity] if quantity in cost else [r['measured'].get(quantity) for r in group]
+			mean, spread, count = _meanAndSpread(values)
+			rows.append(dict(scenario=scenarioName, aspect=aspect, model=model, quantity=quantity, mean=mean, sd=spread, seeds=count))
+	reference = {(r['scenario'], r['aspect'], r['quantity']): r for r in rows if r['model'] in ('se', )}
+	for row in rows:
+		se = reference.get((row['scenario'], row['aspect'], row['quantity']))
+		usable = se is not None and row['model'] != 'se' and row['mean'] is not None and se['mean'] is not None and se['sd']
+		row['deviationInScatter'] = (row['mean'] - se['mean']) / se['sd'] if usable else None
+	return rows
+
+
+def writeStudy(folder, rows):
+	"""study.md (one table per scenario and quantity: aspect ratios down, models across) and study.csv."""
+	with open(os.path.join(folder, 'study.csv'), 'w', newline='') as handle:
+		writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+		writer.writeheader()
+		writer.writerows(rows)
+	lines = ['# Study: models against aspect ratio', '',
+	         'Cells: mean ± seed-to-seed standard deviation (number of seeds) [deviation from se in units of se\'s seed scatter].', '']
+	for scenarioName in sorted({r['scenario'] for r in rows}):
+		scenarioRows = [r for r in rows if r['scenario'] == scenarioName]
+		models = sorted({r['model'] for r in scenarioRows}, key=modelOrder)
+		aspects = sorted({r['aspect'] for r in scenarioRows})
+		lookup = {(r['aspect'], r['model'], r['quantity']): r for r in scenarioRows}
+		for quantity in dict.fromkeys(r['quantity'] for r in scenarioRows):
+			lines += ['## %s: %s' % (scenarioName, quantity), '', '| aspect | ' + ' | '.join(models) + ' |', '|---:' + '|---' * len(models) + '|']
+			for aspect in aspects:
+				lines.append('| %g | ' % aspect + ' | '.join(_studyCell(lookup.get((aspect, model, quantity))) for model in models) + ' |')
+			lines.append('')
+	with open(os.path.join(folder, 'study.md'), 'w') as handle:
+		handle.write('\n'.join(lines) + '\n')
+
+
+def _studyCell(row):
+	if row is None or row['mean'] is None:
+		return '-'
+	cell = '%.4g' % row['mean'] + (' ± %.2g' % row['sd'] if row['sd'] is not None else '') + ' (%d)' % row['seeds']
+	if row['deviationInScatter'] is not None:
+		cell += ' [%+.1f]' % row['deviationInScatter']
+	return cell
+
+
+def plotStudy(folder, rows):
+	"""study-<quantity>.png: mean +- sd against the aspect ratio (log scale), one line per model."""
+	import matplotlib.pyplot as plt
+	for scenarioName, quantity in dict.fromkeys((r['scenario'], r['quantity']) for r in rows):
+		if quantity == 'wallPerSimulatedSecond':
+			continue
+		figure, axis = plt.subplots(figsize=(6, 4))
+		selected = [r for r in rows if r['scenario'] == scenarioName and r['quantity'] == quantity and r['mean'] is not None]
+		for model in sorted({r['model'] for r in selected}, key=modelOrder):
+			points = sorted((r['aspect'], r['mean'], r['sd'] or 0.0) for r in selected if r['model'] == model)
+			axis.errorbar([p[0] for p in points], [p[1] for p in points], yerr=[p[2] for p in points], marker='o', capsize=3, label=model)
+		if scenarioName == 'hopper' and quantity == 'dischargeRate':
+			beverloo = sorted((r['aspect'], r['mean']) for r in rows if r['scenario'] == 'hopper' and r['quantity'] == 'beverlooRate' and r['model'] == 'se')
+			axis.plot([p[0] for p in beverloo], [p[1] for p in beverloo], 'k--', label="Beverloo (se bulk density)")
+		axis.set_xscale('log')
+		axis.set_xticks([0.5, 0.67, 1, 1.5, 2, 3], ['0.5', '0.67', '1', '1.5', '2', '3'])
+		axis.minorticks_off()
+		axis.set_xlabel('aspect ratio (< 1 oblate, > 1 prolate)')
+		axis.set_ylabel(quantity if quantity != 'wallTime' else 'wall time per run [s]')
+		axis.set_title(scenarioName)
+		axis.legend(fontsize=8)
+		figure.tight_layout()
+		figure.savefig(os.path.join(folder, 'study-%s-%s.png' % (scenarioName, quantity)), dpi=100)
+		plt.close(figure)
+
+
+def writeStudyOutputs(folder, runs):
+	"""study.md, study.csv and the plots against the aspect ratio; prints study.md."""
+	rows = studyRows(runs)
+	writeStudy(folder, rows)
+	if _matplotlib():
+		plotStudy(folder, rows)
+	with open(os.path.join(folder, 'study.md')) as handle:
+		print(handle.read())
+
+
+def _matplotlib():
+	"""Whether matplotlib can plot here (Agg backend); a message if not."""
+	try:
+		import matplotlib
+		matplotlib.use('Agg')
+	except ImportError:
+		print("compare.py: matplotlib is not installed for %s: plots skipped (Debian's /usr/bin/python3 or yade have it)" % sys.executable)
+		return False
+	return True
+
+
 def main(argv=None):
 	parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 	parser.add_argument('folders', nargs='+', help="folders searched recursively for result.json")
 	parser.add_argument('--quantities', nargs='+', help="measured quantities to compare (default: every scalar present in all runs)")
 	parser.add_argument('--reference', help="JSON file of reference values: {quantity: value} or {case label: {quantity: value}}")
 	parser.add_argument('--out', default='out/compare', help="output folder; default %(default)s")
+	parser.add_argument('--study', action='store_true', help="instead of the per-case tables: the study tables and plots against the aspect ratio (seeds as replicates)")
 	options = parser.parse_args(argv)
 	runs = loadRuns(options.folders)
 	references = {}
@@ -213,17 +339,15 @@ def main(argv=None):
 	missing = [q for q in quantities if q not in available]
 	if missing:
 		parser.error("quantities %s are not measured scalars of any run; available: %s" % (', '.join(missing), ', '.join(available)))
+	os.makedirs(options.out, exist_ok=True)
+	if options.study:
+		writeStudyOutputs(options.out, runs)
+		return
 	cases = groupCases(runs)
 	rows = comparisonRows(cases, quantities, references)
-	os.makedirs(options.out, exist_ok=True)
 	writeMarkdown(os.path.join(options.out, 'comparison.md'), cases, quantities, rows)
 	writeCsv(os.path.join(options.out, 'comparison.csv'), rows)
-	try:
-		import matplotlib
-		matplotlib.use('Agg')
-	except ImportError:
-		print("compare.py: matplotlib is not installed for %s: plots skipped (Debian's /usr/bin/python3 or yade have it)" % sys.executable)
-	else:
+	if _matplotlib():
 		for quantity in quantities:
 			plotQuantity(os.path.join(options.out, quantity + '.png'), cases, quantity, rows)
 		plotTiming(os.path.join(options.out, 'timing.png'), cases)

@@ -358,7 +358,7 @@ def main():
 	result = writer.finish(measured, ids)
 	print("drum result (%s): %d steps, wall time %.1f s (%.3g ms/step)" % (options.out, result['steps'], result['wallTime'], 1e3 * result['timePerStep']))
 	for key in ('angleOfRepose', 'angleStd', 'angleHalves', 'angleFromCentroid', 'torque', 'torqueFromWeight', 'steady', 'startupTime', 'froude'):
-		print("  %-18s %s" % (key, measured[key]))
+		print("  %-18s %s" % (key, scenario.formatMeasured(result, key)))
 
 
 main()

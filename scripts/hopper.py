@@ -260,7 +260,7 @@ def main():
 	print("hopper result (%s): %d steps, wall time %.1f s (%.3g ms/step)" % (options.out, result['steps'], result['wallTime'], 1e3 * result['timePerStep']))
 	for key in ('dischargeRate', 'beverlooRate', 'rateRatio', 'rateHalves', 'bulkDensity', 'initialMass', 'dischargedMass', 'retainedMass', 'massBalance',
 	            'endReason', 'clogged', 'escaped'):
-		print("  %-15s %s" % (key, measured[key]))
+		print("  %-15s %s" % (key, scenario.formatMeasured(result, key)))
 
 
 main()

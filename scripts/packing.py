@@ -166,9 +166,8 @@ def measure(options, ids, width):
 	height = bedHeight(centres, tops, width, options.diameter)
 	layer = options.wallLayer * options.diameter
 	lower, upper = np.array([layer, layer, layer]), np.array([width - layer, width - layer, height - layer])
-	if np.any(upper <= lower):
-		print("packing.py: WARNING the central region is empty (bed height %.4g m, container width %.4g m, wall layer %.4g m): central values are NaN; "
-		      "use more particles or a thinner --wall-layer" % (height, width, layer))
+	emptyRegion = scenario.Undefined("the central region is empty: bed height %.4g m, container width %.4g m, wall layer %.4g m; use more particles or a "
+	                                 "thinner --wall-layer" % (height, width, layer)) if np.any(upper <= lower) else None
 	spacing = options.sampleSpacing * options.diameter
 	central = [i for i, c in zip(ids, centres) if np.all(c >= lower) and np.all(c <= upper)]
 	pairs = scenario.contactPairs(ids)
@@ -177,16 +176,17 @@ def measure(options, ids, width):
 	        'bedHeight': height,
 	        'bedTop': float(tops.max()),
 	        'packingFraction': len(ids) * scenario.particleVolume(options) / (width * width * height),
-	        'packingFractionCentral': sampledFraction(ids, lower, upper, spacing, solid=False) if np.all(upper > lower) else float('nan'),
+	        'packingFractionCentral': emptyRegion or sampledFraction(ids, lower, upper, spacing, solid=False),
 	        'coordinationNumber': scenario.coordinationNumber(ids),
-	        'coordinationNumberCentral': sum((a in centralSet) + (b in centralSet) for a, b in pairs) / len(central) if central else float('nan'),
+	        'coordinationNumberCentral': (sum((a in centralSet) + (b in centralSet) for a, b in pairs) / len(central) if central else
+	                                      scenario.Undefined("no particle is centred in the central region")),
 	        'centralParticles': len(central),
 	        'escaped': int(np.sum(np.any(centres[:, :2] < 0, axis=1) | np.any(centres[:, :2] > width, axis=1) | (centres[:, 2] < 0))),
 	        'timeStep': O.dt,
 	}
 	if options.model == 'ms':
 		result['solidFraction'] = len(ids) * scenario.particleVolume(options, solid=True) / (width * width * height)
-		result['solidFractionCentral'] = sampledFraction(ids, lower, upper, spacing, solid=True) if np.all(upper > lower) else float('nan')
+		result['solidFractionCentral'] = emptyRegion or sampledFraction(ids, lower, upper, spacing, solid=True)
 	if options.aspect != 1:
 		result.update(scenario.orderParameters([scenario.particleAxis(O.bodies[i]) for i in ids]))
 	else:
@@ -210,7 +210,7 @@ def main():
 	      (options.out, settled, O.time, result['steps'], result['wallTime'], 1e3 * result['timePerStep']))
 	for key in ('packingFraction', 'packingFractionCentral', 'solidFraction', 'solidFractionCentral', 'coordinationNumber', 'coordinationNumberCentral', 'orderParameter', 'nematicOrder', 'escaped'):
 		if key in measured:
-			print("  %-24s %s" % (key, measured[key]))
+			print("  %-24s %s" % (key, scenario.formatMeasured(result, key)))
 
 
 main()

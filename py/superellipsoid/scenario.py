@@ -428,7 +428,8 @@ class ResultWriter:
 	  coordinates); :meth:`maybeSnapshot` does so when
 	  ``vtkEvery`` steps have passed since the last one (checked whenever it is called);
 	* :meth:`finish` writes ``result.json`` (``scenario``: the script's name, inputs, measured quantities, ``particles``, ``steps``, ``wallTime`` [s],
-	  ``timePerStep`` [s]) and ``<name>.png`` plots of every series against its first column (matplotlib, Agg).
+	  ``timePerStep`` [s]) as strict JSON: a quantity without a value (an :class:`Undefined`, or NaN) is null and
+	  ``measured.undefined`` gives the reason and ``<name>.png`` plots of every series against its first column (matplotlib, Agg).
 	"""
 
 	def __init__(self, out, inputs, vtkEvery=0, meshResolution=(24, 48)):
@@ -490,21 +491,73 @@ class ResultWriter:
 		result = {
 		        'scenario': os.path.splitext(os.path.basename(sys.argv[0]))[0] if sys.argv and sys.argv[0] else '',
 		        'inputs': self.inputs,
-		        'measured': {k: _jsonValue(v) for k, v in measured.items()},
+		        'measured': _measuredJson(measured),
 		        'particles': len(ids),
 		        'steps': steps,
 		        'wallTime': wallTime,
-		        'timePerStep': wallTime / steps if steps else float('nan'),
+		        'timePerStep': wallTime / steps if steps else None,
 		}
 		with open(os.path.join(self.out, 'result.json'), 'w') as handle:
-			json.dump(result, handle, indent=1, sort_keys=True)
+			json.dump(result, handle, indent=1, sort_keys=True, allow_nan=False)
 		for name in self.files:
 			_plotSeries(os.path.join(self.out, name + '.csv'), os.path.join(self.out, name + '.png'))
 		return result
 
 
+class Undefined:
+	"""A measured quantity without a value in this run, and why: null in result.json, the reason under
+	``measured.undefined``; printed as ``null (reason)``."""
+
+	def __init__(self, reason):
+		self.reason = reason
+
+	def __str__(self):
+		return 'null (%s)' % self.reason
+
+	__repr__ = __str__
+
+
+NOT_FINITE = 'not a finite number: computed from too few samples or from an undefined quantity'
+"""The reason recorded for a NaN or infinite measured value that came without an Undefined."""
+
+
+def _measuredJson(measured):
+	"""The measured dict as strict JSON: Undefined and non-finite numbers become null, and ``undefined`` maps each
+	such key to its reason (absent when every value is defined)."""
+	values, reasons = {}, {}
+	for key, value in measured.items():
+		if isinstance(value, Undefined):
+			values[key], reasons[key] = None, value.reason
+			continue
+		values[key] = _jsonValue(value)
+		if _hasNonFinite(values[key]):
+			values[key], reasons[key] = _finiteOrNone(values[key]), NOT_FINITE
+	if reasons:
+		values['undefined'] = reasons
+	return values
+
+
+def _hasNonFinite(value):
+	if isinstance(value, float):
+		return not math.isfinite(value)
+	return isinstance(value, list) and any(_hasNonFinite(v) for v in value)
+
+
+def _finiteOrNone(value):
+	if isinstance(value, list):
+		return [_finiteOrNone(v) for v in value]
+	return None if isinstance(value, float) and not math.isfinite(value) else value
+
+
+def formatMeasured(result, key):
+	"""A measured value of a result for the printed summary: the value, or ``null (reason)``."""
+	value = result['measured'][key]
+	reason = result['measured'].get('undefined', {}).get(key)
+	return 'null (%s)' % reason if reason else str(value)
+
+
 def _jsonValue(value):
-	"""A JSON-serialisable copy: tuples/vectors to lists, numpy scalars to floats, NaN kept (JSON extension)."""
+	"""A JSON-serialisable copy: tuples/vectors to lists, numpy scalars to floats."""
 	if isinstance(value, (str, bool, int)) or value is None:
 		return value
 	if isinstance(value, dict):

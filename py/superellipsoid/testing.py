@@ -56,7 +56,8 @@ def runScenarioJobs(script, jobs, folder, timeout=300):
 	"""Run a scenario script in yade subprocesses, two at a time (one thread each), from `folder`.
 
 	:param jobs: {name: (arguments, extra environment)}; each job must write folder/name/result.json (``--out name``).
-	:return: {name: result.json as a dict}; raises YadeCheckError naming the log of a job that failed.
+	:return: {name: result.json as a dict}; raises YadeCheckError naming the log of a job that failed, or if a
+	   result.json is not strict JSON (NaN).
 	"""
 	results, names = {}, list(jobs)
 	for start in range(0, len(names), 2):
@@ -64,9 +65,18 @@ def runScenarioJobs(script, jobs, folder, timeout=300):
 		for name, (process, log) in running.items():
 			status, _ = _finishScenario(process, log, timeout)
 			check(status == 0, "%s %s failed (exit %s), see %s" % (os.path.basename(script), name, status, log.name))
-			with open(os.path.join(folder, name, 'result.json')) as handle:
-				results[name] = json.load(handle)
+			results[name] = loadStrictJson(os.path.join(folder, name, 'result.json'))
 	return results
+
+
+def loadStrictJson(path):
+	"""A JSON file as Python data; YadeCheckError if it holds NaN or Infinity (not JSON: jq and JSON.parse refuse them)."""
+
+	def refuse(constant):
+		raise YadeCheckError("%s holds %s, which is not JSON" % (path, constant))
+
+	with open(path) as handle:
+		return json.load(handle, parse_constant=refuse)
 
 
 def checkRefused(script, cases, folder):

@@ -6,7 +6,10 @@
 # (b) prolate ellipsoids of aspect 1.75, same protocol: denser in the central region than the spheres (ellipsoids of
 #     aspect 1.5-2 pack denser than spheres, Donev et al. 2004 for frictionless, Zhou et al. 2011 with friction);
 # (c) a tiny ms run through the yade-batch path (YADE_BATCH=table:line, as yade-batch sets it, read by
-#     readParamsFromTable) gives the same result.json (inputs, measured, steps) as the same run through the options.
+#     readParamsFromTable) gives the same result.json (inputs, measured, steps) as the same run through the options;
+# (d) a tiny run whose central region is empty (wall layer wider than half the container) writes strict JSON (every
+#     result.json here is read refusing NaN) with the central quantities null and their reason under 'undefined',
+#     and prints that reason instead of a bare nan.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioPacking.py
 import json
 import os
@@ -27,7 +30,8 @@ def _tinyJobs(folder):
 		handle.write(' '.join(list(TINY) + ['out']) + '\n' + ' '.join([str(v) for v in TINY.values()] + ["'batch'"]) + '\n')
 	flags = {'maxTime': '--max-time', 'wallLayer': '--wall-layer'}
 	arguments = [x for name, value in TINY.items() for x in (flags.get(name, '--' + name), str(value).strip("'"))]
-	return {'options': (arguments + ['--out', 'options'], {}), 'batch': ([], {'YADE_BATCH': table + ':2'})}
+	return {'options': (arguments + ['--out', 'options'], {}), 'batch': ([], {'YADE_BATCH': table + ':2'}),
+	        'empty': (arguments + ['--wall-layer', '3', '--out', 'empty'], {})}
 
 
 def _packingCheck():
@@ -53,6 +57,14 @@ def _packingCheck():
 	same = lambda run: json.dumps({'inputs': dict(run['inputs'], out=None), 'measured': run['measured'], 'steps': run['steps']}, sort_keys=True)
 	check(same(options) == same(batch), "the yade-batch path differs from the option path:\n%s\n%s" % (same(options), same(batch)))
 	print("checkScenarioPacking: the yade-batch path reproduces the option path (%d steps, phi_bed = %.4f)" % (batch['steps'], batch['measured']['packingFraction']))
+	empty = results['empty']['measured']
+	for key in ('packingFractionCentral', 'coordinationNumberCentral', 'solidFractionCentral'):
+		check(empty[key] is None and 'central region' in empty.get('undefined', {}).get(key, ''), "empty central region: %s = %r, reason %r" %
+		      (key, empty[key], empty.get('undefined', {}).get(key)))
+	with open(os.path.join(folder, 'empty.log')) as handle:
+		printed = handle.read().split('packing result')[-1]  # the summary (progress lines may show nan)
+	check('null (the central region is empty' in printed and ' nan' not in printed, "the summary does not state why the central values are missing:\n%s" % printed[-800:])
+	print("checkScenarioPacking: an empty central region gives null with its reason: %s" % empty['undefined']['packingFractionCentral'])
 
 
 _packingCheck()
