@@ -15,7 +15,10 @@ Presets (``--list`` prints the jobs with their estimated cost):
   default 181 (1 measured revolution); models se, ms3, ms5 at seeds 1-3, ms9 at seed 1 (packing: seeds 1-3);
 * ``full``: the sizes of the paper's comparison (packing 2000 particles in a container 12 D wide, hopper 1200, drum
   of the default size with 2 measured revolutions), models se, ms3, ms5, ms9, ms17, seeds 1-3 (many core-days at
-  17 spheres; select with ``--models``).
+  17 spheres; select with ``--models``);
+* ``smoke``: a few seconds per job, packing only (the test suite runs the driver with it).
+
+``--aspects``, ``--seeds`` and ``--models`` select a subset of a preset's jobs.
 
 Aspect ratios 0.5, 0.67, 1, 1.5, 2, 3 (< 1 oblate, > 1 prolate); at aspect 1 the models are the sphere as a
 super-ellipsoid and the one-sphere clump. The yade program is ``--executable`` (default: ``yade`` on PATH); with a
@@ -41,6 +44,9 @@ PRESETS = {
                 'hopper': {'options': {'particles': 600}, 'seconds': 100, 'models': {'se': SEEDS, 'ms3': SEEDS, 'ms5': SEEDS, 'ms9': (1, )}},
                 'drum': {'options': {}, 'seconds': 160, 'models': {'se': SEEDS, 'ms3': SEEDS, 'ms5': SEEDS, 'ms9': (1, )}},
         },
+        'smoke': {
+                'packing': {'options': {'particles': 30, 'width': 4.0, 'maxTime': 0.05}, 'seconds': 3, 'models': {'se': SEEDS, 'ms3': SEEDS}},
+        },
         'full': {
                 'packing': {'options': {'particles': 2000, 'width': 12.0}, 'seconds': 500, 'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}},
                 'hopper': {'options': {'particles': 1200}, 'seconds': 200, 'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}},
@@ -50,17 +56,17 @@ PRESETS = {
 """Per test: fixed script options (yade-batch columns), the se run's rough wall time [s] and {model: seeds}."""
 
 
-def jobs(test, preset, onlyModels=None):
+def jobs(test, preset, onlyModels=None, aspects=ASPECTS, onlySeeds=None):
 	"""The study's jobs of one test: a list of dicts (description, table columns, estimated cost [s]), costliest first."""
 	setup = PRESETS[preset][test]
 	result = []
-	for aspect in ASPECTS:
+	for aspect in aspects:
 		for model, seeds in setup['models'].items():
 			if aspect == 1.0:
 				model = {'se': 'se', 'ms3': 'ms1'}.get(model)  # one sphere: se and the one-sphere clump
 			if model is None or (onlyModels and model.rstrip('0123456789') not in onlyModels and model not in onlyModels):
 				continue
-			for seed in seeds:
+			for seed in (s for s in seeds if not onlySeeds or s in onlySeeds):
 				name = 'ar%g-%s-s%d' % (aspect, model, seed)
 				columns = {'model': 'ms' if model.startswith('ms') else 'se', 'spheres': int(model[2:]) if model.startswith('ms') else 1, 'aspect': aspect,
 				           'seed': seed}
@@ -120,6 +126,8 @@ def parseOptions(argv):
 	parser.add_argument('tests', nargs='*', default=list(TESTS), help='tests to run, in this order (%s); default all' % ', '.join(TESTS))
 	parser.add_argument('--preset', choices=sorted(PRESETS), default='quick', help='sizes and models; default %(default)s')
 	parser.add_argument('--models', nargs='+', help='only these models (se, ms, ms3, ...)')
+	parser.add_argument('--aspects', nargs='+', type=float, default=list(ASPECTS), help='aspect ratios; default %(default)s')
+	parser.add_argument('--seeds', nargs='+', type=int, help="only these of the preset's seeds")
 	parser.add_argument('--jobs', type=int, default=2, help='simultaneous yade jobs; default %(default)s')
 	parser.add_argument('--out', default='out/study', help='results folder; default %(default)s')
 	parser.add_argument('--executable', default='yade', help='the yade program of the jobs; default %(default)s')
@@ -131,6 +139,9 @@ def parseOptions(argv):
 	unknown = [test for test in options.tests if test not in TESTS]
 	if unknown:
 		parser.error('unknown test %s; choose from %s' % (', '.join(unknown), ', '.join(TESTS)))
+	missing = [test for test in options.tests if test not in PRESETS[options.preset]]
+	if missing:
+		parser.error('preset %s has no %s study' % (options.preset, ', '.join(missing)))
 	if options.jobs < 1:
 		parser.error('--jobs must be >= 1, got %d' % options.jobs)
 	for program in (options.executable, options.batch):
@@ -143,7 +154,7 @@ def main(argv=None):
 	options = parseOptions(sys.argv[1:] if argv is None else argv)
 	status = 0
 	for test in options.tests:
-		todo = pending(options.out, test, jobs(test, options.preset, options.models))
+		todo = pending(options.out, test, jobs(test, options.preset, options.models, options.aspects, options.seeds))
 		if options.list:
 			for job in todo:
 				print('%-8s %-18s ~%5.0f s  %s' % (test, job['description'], job['cost'], job['columns']))

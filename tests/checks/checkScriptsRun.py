@@ -2,7 +2,9 @@
 # Every tool script in scripts/ runs on a tiny size and writes what it promises, so that a clean-up that breaks one
 # fails the tests (the scenario scripts packing.py, drum.py and hopper.py run in checkScenario*): the benchmarks
 # (benchmark.py: JSON with the models' figures; bench_contacts.py: JSON with per-contact costs), compare.py on two
-# packing results (table and CSV), multisphere_table.py (the shape-error table). Each runs in its own process.
+# packing results (table and CSV), multisphere_table.py (the shape-error table), study.py (a smoke study through
+# yade-batch: every job writes result.json, compare.py --study tabulates them, a rerun finds nothing left to do).
+# Each runs in its own process.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScriptsRun.py
 import glob
 import json
@@ -49,6 +51,16 @@ def _scriptsCheck():
 	table = _run([sys.executable, scenarioScript('multisphere_table.py')], folder, 'multisphere_table')
 	check(table.count('|') > 20, "multisphere_table.py printed no table:\n%s" % table)
 	print("checkScriptsRun: compare.py and multisphere_table.py ran")
+	study = [sys.executable, scenarioScript('study.py'), 'packing', '--preset', 'smoke', '--aspects', '2', '--seeds', '1', '2', '--jobs', '2', '--out', 'study']
+	_run(study, folder, 'study')
+	finished = glob.glob(os.path.join(folder, 'study', 'packing', '*', 'result.json'))
+	check(len(finished) == 4, "study.py: %d of the 4 smoke jobs wrote result.json" % len(finished))
+	with open(os.path.join(folder, 'study', 'packing', 'compare', 'study.md')) as handle:
+		tabulated = handle.read()
+	check('| 2 |' in tabulated and 'ms-3' in tabulated and '(2)' in tabulated, "study.md lacks the aspect-2 rows of se and ms-3 over 2 seeds:\n%s" % tabulated[:800])
+	left = _run(study + ['--list'], folder, 'study-list')
+	check('ar2-' not in left, "study.py lists finished jobs as pending:\n%s" % left)
+	print("checkScriptsRun: study.py ran 4 smoke jobs through yade-batch and resumes with none left")
 
 
 _scriptsCheck()
