@@ -30,7 +30,8 @@ done
 packages=(yade cmake g++ make git binutils libeigen3-dev python3-dev libopenmpi-dev libgtest-dev
   libboost-python1.74-dev libboost-serialization1.74-dev libboost-log1.74-dev libboost-system1.74-dev
   libboost-thread1.74-dev libboost-filesystem1.74-dev libboost-iostreams1.74-dev libboost-regex1.74-dev
-  libboost-date-time1.74-dev libboost-chrono1.74-dev libboost-atomic1.74-dev)
+  libboost-date-time1.74-dev libboost-chrono1.74-dev libboost-atomic1.74-dev
+  python3-vtk9)  # VTK's own reader checks the VTK output (checkScenarioVtk)
 missing=()
 for p in "${packages[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -42,9 +42,6 @@ import datetime
 import json
 import math
 import os
-import platform
-import statistics
-import subprocess
 import sys
 import time
 
@@ -57,6 +54,7 @@ from yade.wrapper import (FrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom, Ins
 
 from superellipsoid import criticalTimeStep, engines, superellipsoid
 from superellipsoid import scenario
+from superellipsoid.benchmarking import machine, median
 
 
 def parse():
@@ -75,17 +73,6 @@ def parse():
 	parser.add_argument('--seed', type=int, default=1)
 	parser.add_argument('--out', default='out')
 	return parser.parse_args(sys.argv[1:])
-
-
-def machine():
-	model = ''
-	try:
-		for line in subprocess.run(['lscpu'], capture_output=True, text=True).stdout.splitlines():
-			if line.startswith('Model name:'):
-				model = line.split(':', 1)[1].strip()
-	except OSError:
-		pass
-	return {'cpu': model or platform.processor(), 'cores': os.cpu_count(), 'threads': O.numThreads, 'python': platform.python_version()}
 
 
 def buildPile(kind, index, options):
@@ -229,10 +216,6 @@ def freshStep(pile):
 	O.step()
 	assert il.execCount == n0 + 1
 	return il.execTime - t0, functorStats(pile)
-
-
-def median(values):
-	return statistics.median(values) if values else float('nan')
 
 
 def main():

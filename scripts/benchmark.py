@@ -38,8 +38,6 @@ import datetime
 import json
 import math
 import os
-import platform
-import statistics
 import subprocess
 import sys
 import time
@@ -50,6 +48,7 @@ from yade.wrapper import FrictMat
 
 from superellipsoid import criticalTimeStep, engines, multisphere, superellipsoid
 from superellipsoid import scenario
+from superellipsoid.benchmarking import machine, median
 
 GRAVITY = 9.81
 MODELS = ('se', 'ms3', 'ms5', 'ms9', 'ms17', 'sph')
@@ -77,19 +76,6 @@ def parse():
 		if m not in MODELS:
 			parser.error("unknown model %r (choose from %s)" % (m, ', '.join(MODELS)))
 	return options
-
-
-def machine():
-	info = {'cpu': platform.processor(), 'cores': os.cpu_count()}
-	try:
-		for line in subprocess.run(['lscpu'], capture_output=True, text=True).stdout.splitlines():
-			key, _, value = line.partition(':')
-			if key in ('Model name', 'CPU(s)', 'Thread(s) per core', 'L2 cache', 'L3 cache'):
-				info[key] = value.strip()
-	except OSError:
-		pass
-	info['cpu'] = info.get('Model name', info['cpu'])
-	return info
 
 
 def material():
@@ -196,10 +182,6 @@ def timedWindow(options):
 	O.timingEnabled = False
 	stats = seFunctor().stats()
 	return {'steps': steps, 'wall': wall, 'contacts': contacts, 'engines': engineTimes, 'newton': {k: stats[k] for k in stats.keys()}}
-
-
-def median(values):
-	return statistics.median(values)
 
 
 def runSize(count, options, scenes):

@@ -16,7 +16,7 @@ quantity), ``<quantity>.png`` (values and differences per case and model) and ``
 With ``--study`` (the output of scripts/study.py: runs over aspect ratios and seeds) the seeds are replicates and
 the outputs are instead ``study.md`` and ``study.csv`` (per aspect ratio and model: mean, seed-to-seed standard deviation
 and number of seeds of each quantity; the deviation of each clump model from the super-ellipsoid in units of the
-super-ellipsoid's seed scatter, (mean_ms - mean_se) / sd_se), ``study-<quantity>.png`` (mean +- sd against the
+seed scatter, (mean_ms - mean_se) / sqrt((sd_se^2 + sd_ms^2) / 2), the pooled standard deviation of the two models), ``study-<quantity>.png`` (mean +- sd against the
 aspect ratio per model; the hopper's figure has Beverloo's rate beside it) and ``study-cost.png`` (wall time per
 run and per simulated second).
 
@@ -204,11 +204,15 @@ def plotTiming(path, cases):
 
 
 STUDY_QUANTITIES = {
-        'packing': ('packingFraction', 'packingFractionCentral', 'coordinationNumber', 'coordinationNumberCentral', 'orderParameter'),
+        'packing': ('packingFraction', 'packingFractionCentral', 'solidFraction', 'solidFractionCentral', 'coordinationNumber', 'coordinationNumberCentral',
+                    'orderParameter'),
         'drum': ('angleOfRepose', 'torque'),
         'hopper': ('dischargeRate', 'beverlooRate', 'rateRatio', 'bulkDensity'),
 }
 """The quantities tabulated and plotted against the aspect ratio, per scenario."""
+
+SE_EQUIVALENT = {'solidFraction': 'packingFraction', 'solidFractionCentral': 'packingFractionCentral'}
+"""Quantities that only clump runs report, and the se quantity they equal (a clump's own volume against the ellipsoid's)."""
 
 
 def _meanAndSpread(values):
@@ -232,15 +236,24 @@ def studyRows(runs):
 	for (scenarioName, aspect, model), group in sorted(groups.items(), key=lambda item: (item[0][0], item[0][1], modelOrder(item[0][2]))):
 		cost = {'wallTime': [r['wallTime'] for r in group], 'wallPerSimulatedSecond': [r['wallTime'] / (r['steps'] * r['measured']['timeStep']) for r in group]}
 		for quantity in STUDY_QUANTITIES.get(scenarioName, ()) + tuple(cost):
-			values = cost[quantity] if quantity in cost else [r['measured'].get(quantity) for r in group]
+			name = SE_EQUIVALENT.get(quantity, quantity) if model == 'se' else quantity
+			values = cost[quantity] if quantity in cost else [r['measured'].get(name) for r in group]
 			mean, spread, count = _meanAndSpread(values)
 			rows.append(dict(scenario=scenarioName, aspect=aspect, model=model, quantity=quantity, mean=mean, sd=spread, seeds=count))
 	reference = {(r['scenario'], r['aspect'], r['quantity']): r for r in rows if r['model'] in ('se', )}
 	for row in rows:
 		se = reference.get((row['scenario'], row['aspect'], row['quantity']))
-		usable = se is not None and row['model'] != 'se' and row['mean'] is not None and se['mean'] is not None and se['sd']
-		row['deviationInScatter'] = (row['mean'] - se['mean']) / se['sd'] if usable else None
+		usable = se is not None and row['model'] != 'se' and row['mean'] is not None and se['mean'] is not None
+		scatter = _pooledScatter(se['sd'], row['sd']) if usable else None
+		row['deviationInScatter'] = (row['mean'] - se['mean']) / scatter if scatter else None
 	return rows
+
+
+def _pooledScatter(first, second):
+	"""Seed-to-seed standard deviation pooled over two models, sqrt((sd1^2 + sd2^2) / 2); the one known if the other
+	model has a single seed; None if neither is known."""
+	known = [sd for sd in (first, second) if sd is not None]
+	return math.sqrt(sum(sd * sd for sd in known) / len(known)) if known else None
 
 
 def writeStudy(folder, rows):
@@ -250,7 +263,7 @@ def writeStudy(folder, rows):
 		writer.writeheader()
 		writer.writerows(rows)
 	lines = ['# Study: models against aspect ratio', '',
-	         'Cells: mean ± seed-to-seed standard deviation (number of seeds) [deviation from se in units of se\'s seed scatter].', '']
+	         'Cells: mean ± seed-to-seed standard deviation (number of seeds) [deviation from se in units of the pooled seed scatter of the two models].', '']
 	for scenarioName in sorted({r['scenario'] for r in rows}):
 		scenarioRows = [r for r in rows if r['scenario'] == scenarioName]
 		models = sorted({r['model'] for r in scenarioRows}, key=modelOrder)

@@ -235,17 +235,10 @@ def drivingTorque(facets):
 	return -total
 
 
-def bedState(ids):
-	"""(centres (M, 3) [m], masses (M,) [kg]) of the particles `ids`."""
-	centres = np.array([list(O.bodies[i].state.pos) for i in ids])
-	masses = np.array([O.bodies[i].state.mass for i in ids])
-	return centres, masses
-
-
 def sample(options, ids, facets, writer, run):
 	"""Measure once and append a drum.csv row; return (surface angle [deg], driving torque [N m], weight torque [N m],
 	centroid angle [deg])."""
-	centres, masses = bedState(ids)
+	centres, masses = scenario.centresAndMasses(ids)
 	centroid = masses @ centres[:, [0, 2]] / masses.sum()
 	angle = surfaceAngle(centres, options.diameter, options.fitFraction)
 	torque = drivingTorque(facets)
@@ -320,7 +313,7 @@ def summarize(samples, run, options, ids):
 	"""The measured dict from the measurement samples (rows: angle, torque, weight torque, centroid angle)."""
 	angles = samples[:, 0]
 	half = len(samples) // 2
-	_, masses = bedState(ids)
+	_, masses = scenario.centresAndMasses(ids)
 	return {
 	        'angleOfRepose': float(np.nanmean(angles)),
 	        'angleStd': float(np.nanstd(angles)),

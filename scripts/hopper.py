@@ -138,14 +138,9 @@ def settle(options, ids, height, writer):
 	return False, O.time - start
 
 
-def positionsAndMasses(ids):
-	"""(centres (M, 3) [m], masses (M,) [kg]) of the particles `ids`."""
-	return np.array([list(O.bodies[i].state.pos) for i in ids]).reshape(-1, 3), np.array([O.bodies[i].state.mass for i in ids])
-
-
 def bulkDensity(ids, width):
 	"""Bulk density [kg/m^3] of the lower half of the bed (module docstring, step 3) in the hopper of width [m]."""
-	centres, masses = positionsAndMasses(ids)
+	centres, masses = scenario.centresAndMasses(ids)
 	order = np.argsort(centres[:, 2])
 	cumulative = np.cumsum(masses[order])
 	median = centres[order[np.searchsorted(cumulative, 0.5 * cumulative[-1])], 2]

@@ -8,7 +8,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
-from superellipsoid.multisphere import multisphereShapeError  # noqa: E402 (after the path of this checkout's package)
+from superellipsoid.shapeerror import multisphereShapeError  # noqa: E402 (after the path of this checkout's package)
 
 ASPECT_RATIOS = (0.5, 0.67, 1.5, 2.0, 2.5, 3.0)
 SPHERE_COUNTS = (1, 3, 5, 9, 17)

@@ -13,7 +13,8 @@ The same ellipsoid as a clump of 9 spheres with the exact ellipsoid mass and ine
 The package also imports in plain Python 3 with numpy (no YADE): the multi-sphere geometry (``multisphereMembers``,
 ``multisphereShapeError``) works there; the names that need YADE then raise ImportError when used.
 """
-from .multisphere import multisphere, multisphereMembers, multisphereShapeError
+from .multisphere import multisphere, multisphereMembers
+from .shapeerror import multisphereShapeError
 
 _NEED_YADE = ('superellipsoid', 'superellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep', 'hertzContactTime', 'linearContactTime')
 """Public names defined by the modules that import YADE (bodies, engines)."""

@@ -2,8 +2,8 @@
 import math
 import random
 
-from yade import utils
-from yade.wrapper import Body, Superellipsoid
+from yade import O, utils
+from yade.wrapper import Body, Material, Superellipsoid
 from yade.minieigenHP import Quaternion, Vector2, Vector3
 
 
@@ -40,6 +40,24 @@ def _orientation(value):
 	return Quaternion(w, x, y, z).normalized()
 
 
+def _material(material):
+	"""The body material as ``yade.utils.sphere`` takes it: an id (-1: the last defined, or a new default FrictMat when
+	there is none), a label, a Material instance, or a callable returning one; TypeError otherwise."""
+	if isinstance(material, bool):
+		raise TypeError("material must be an id, a label, a Material or a callable, got %r" % (material,))
+	if isinstance(material, int):
+		if material < 0 and len(O.materials) == 0:
+			O.materials.append(utils.defaultMaterial())
+		return O.materials[material]
+	if isinstance(material, str):
+		return O.materials[material]
+	if isinstance(material, Material):
+		return material
+	if callable(material):
+		return material()
+	raise TypeError("material must be an id, a label, a Material or a callable, got %r" % (material,))
+
+
 def superellipsoidShape(halfLengths, shapeIndices=(2, 2)):
 	"""A validated :yref:`Superellipsoid` shape; raises ValueError/TypeError on bad input."""
 	return Superellipsoid(halfLengths=_vector(halfLengths, 3, 'halfLengths'), shapeIndices=_vector(shapeIndices, 2, 'shapeIndices'))
@@ -70,8 +88,13 @@ def superellipsoid(center, halfLengths, shapeIndices=(2, 2), orientation=Quatern
 	shape.wire = bool(wire)
 	body = Body()
 	body.shape = shape
-	utils._commonBodySetup(body, shape.volume(), shape.principalInertia(1.0), material, pos=center, fixed=fixed)
-	body.state.ori = orientation
+	body.mat = _material(material)
+	body.state = body.mat.newAssocState()
+	body.state.mass = shape.volume() * body.mat.density
+	body.state.inertia = shape.principalInertia(body.mat.density)
+	body.state.pos = body.state.refPos = center
+	body.state.blockedDOFs = 'xyzXYZ' if fixed else ''
+	body.state.ori = body.state.refOri = orientation
 	body.aspherical = not shape.isSphere()
 	body.mask = mask
 	return body

@@ -11,27 +11,20 @@ from yade.wrapper import (Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Sup
                           Sphere, Superellipsoid, SuperellipsoidCollider)
 
 
-def _restitution(value):
-	"""A coefficient of restitution in (0, 1], else ValueError."""
-	value = float(value)
-	if not (math.isfinite(value) and 0 < value <= 1):
-		raise ValueError("restitution must be in (0, 1], got %r" % (value,))
-	return value
-
-
-def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction=0.0, linear=False, normalStiffness=0.0, relativeTolerance=1e-6,
-            maxIterations=30, verletDist=-0.5):
+def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction=0.0, linear=False, normalStiffness=0.0, relativeTolerance=None,
+            maxIterations=None, verletDist=-0.5):
 	"""The full engine list for super-ellipsoids, spheres and multi-sphere clumps against walls, facets and boxes.
 
 	:param gravity: gravitational acceleration [m/s^2].
 	:param float damping: NewtonIntegrator's numerical (non-viscous) damping [-], 0 for physical runs.
-	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1]; sets the viscous damping of
-	    every contact, between the bodies as a whole (a clump's mass for its members, several member contacts with the
-	    same body sharing one dashpot, see ContactBookkeeper).
+	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1] (the Ip2 refuses other
+	    values with ValueError); sets the viscous damping of every contact, between the bodies as a whole (a clump's
+	    mass for its members, several member contacts with the same body sharing one dashpot, see ContactBookkeeper).
 	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none).
 	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
-	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-].
-	:param int maxIterations: Newton iteration cap.
+	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-]; None:
+	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).
+	:param int maxIterations: Newton iteration cap; None: the functors' default (30).
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step.
 	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, NewtonIntegrator]; the loop is
@@ -43,7 +36,7 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	The collider is a :yref:`SuperellipsoidCollider`: YADE's InsertionSortCollider reruns only when bodies translate,
 	while a rotating elongated particle changes its box in place; this one also reruns after rotations.
 	"""
-	restitution = _restitution(restitution)
+	physics = Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=float(restitution), rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness)
 	if not (math.isfinite(float(damping)) and 0 <= float(damping) < 1):
 		raise ValueError("damping must be in [0, 1), got %r" % (damping,))
 	if not (math.isfinite(float(rollingFriction)) and float(rollingFriction) >= 0):
@@ -52,7 +45,7 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 		raise ValueError("normalStiffness must be finite and >= 0 [N/m], got %r" % (normalStiffness,))
 	if linear and not float(normalStiffness) > 0:
 		raise ValueError("linear=True needs normalStiffness > 0 [N/m], got %r" % (normalStiffness,))
-	ig2Settings = dict(relativeTolerance=relativeTolerance, maxIterations=maxIterations)
+	ig2Settings = {name: value for name, value in (('relativeTolerance', relativeTolerance), ('maxIterations', maxIterations)) if value is not None}
 	return [
 	        ForceResetter(),
 	        SuperellipsoidCollider([Bo1_Superellipsoid_Aabb(), Bo1_Sphere_Aabb(), Bo1_Facet_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=verletDist),
@@ -68,7 +61,7 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	                        Ig2_Facet_Sphere_SuperellipsoidGeom(),
 	                        Ig2_Box_Sphere_SuperellipsoidGeom(),
 	                ],
-	                [Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=restitution, rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness)],
+	                [physics],
 	                [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
 	                label='superellipsoidLoop'),
 	        ContactBookkeeper(),

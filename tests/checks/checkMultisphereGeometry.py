@@ -5,7 +5,8 @@ import math
 
 import numpy as np
 
-from superellipsoid.multisphere import distanceToEllipsoidSurface, multisphereMembers, multisphereShapeError
+from superellipsoid.multisphere import multisphereMembers
+from superellipsoid.shapeerror import distanceToEllipsoidSurface, multisphereShapeError
 from superellipsoid.testing import check
 
 O.reset()

@@ -2,7 +2,7 @@
 #   from the repository root: PYTHONPATH=py yade -n -x tests/checks/checkMultisphereInput.py
 import numpy as np
 
-from superellipsoid.multisphere import multisphere, multisphereMembers, multisphereShapeError
+from superellipsoid import multisphere, multisphereMembers, multisphereShapeError
 from superellipsoid.testing import YadeCheckError, check
 
 O.reset()

@@ -6,11 +6,16 @@
 # default resolution (24 x 48; measured -0.71 % for the ellipsoid and the member spheres, -0.61 % for the blocky
 # shape; the previous meshes had 2 x 16 duplicated pole points and open seams there); the cell fields
 # (particle, halfLengths, shapeIndices, velocity, angularVelocity, axis) carry each particle's values.
+# Read back with VTK's own reader (python3-vtk9): the same cells and arrays; vtkFeatureEdges finds no boundary edge and
+# vtkMassProperties the same volumes. The contact network of a resting pile (wall, two super-ellipsoids, a clump):
+# one line per contact with a non-zero normal force, its normalForce equal to the interaction's; particles.pvd and
+# contacts.pvd list every snapshot at its simulation time, and each listed file exists.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioVtk.py
 O.reset()
 
 import collections
 import math
+import os
 import tempfile
 
 import numpy as np
@@ -32,9 +37,11 @@ def _readVtk(path):
 	at += 1 + nPolygons
 	cells = {'particle': np.array([int(v) for v in tokens[at + 3:at + 3 + nPolygons]])}
 	at += 3 + nPolygons
-	while at < len(tokens) and tokens[at].startswith('VECTORS'):
-		cells[tokens[at].split()[1]] = np.loadtxt(tokens[at + 1:at + 1 + nPolygons])
-		at += 1 + nPolygons
+	check(tokens[at].startswith('FIELD'), "no FIELD block of cell arrays after the particle ids: %r" % tokens[at])
+	for _ in range(int(tokens[at].split()[2])):
+		at += 1
+		cells[tokens[at].split()[0]] = np.loadtxt(tokens[at + 1:at + 1 + nPolygons])
+		at += nPolygons
 	return points, polygons, cells
 
 
@@ -99,7 +106,74 @@ def _components(polygons, nPoints):
 	return [root(p[0]) for p in polygons]
 
 
+def _vtkReaderCheck():
+	import vtk
+	import xml.etree.ElementTree as ElementTree
+	from superellipsoid import engines
+	O.reset()
+	O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+	O.bodies.append(utils.wall(0, axis=2, sense=1))
+	ids = [O.bodies.append(superellipsoid((0, 0, 0.0099), (0.02, 0.01, 0.01))), O.bodies.append(superellipsoid((0.005, 0, 0.0297), (0.02, 0.01, 0.01)))]
+	ids.append(multisphere((0.05, 0, 0.0099), (0.02, 0.01, 0.01), 5))
+	O.engines = engines(gravity=(0, 0, -9.81))
+	O.dt = 1e-6
+	writer = ResultWriter(tempfile.mkdtemp(prefix='checkScenarioVtk'), {})
+	O.run(20, True)
+	writer.snapshot(ids)
+	O.run(20, True)
+	particlesPath = writer.snapshot(ids)
+	reader = vtk.vtkPolyDataReader()
+	reader.SetFileName(particlesPath)
+	reader.Update()
+	mesh = reader.GetOutput()
+	points, polygons, cells = _readVtk(particlesPath)
+	check(mesh.GetNumberOfPolys() == len(polygons) and mesh.GetNumberOfPoints() == len(points), "VTK reads %d polygons, %d points; written %d, %d" %
+	      (mesh.GetNumberOfPolys(), mesh.GetNumberOfPoints(), len(polygons), len(points)))
+	for name in ('particle', 'halfLengths', 'shapeIndices', 'velocity', 'angularVelocity', 'axis'):
+		check(mesh.GetCellData().GetArray(name) is not None, "VTK finds no cell array %r" % name)
+	edges = vtk.vtkFeatureEdges()
+	edges.SetInputData(mesh)
+	edges.BoundaryEdgesOn()
+	edges.NonManifoldEdgesOn()
+	edges.FeatureEdgesOff()
+	edges.ManifoldEdgesOff()
+	edges.Update()
+	triangles = vtk.vtkTriangleFilter()
+	triangles.SetInputData(mesh)
+	triangles.Update()
+	mass = vtk.vtkMassProperties()
+	mass.SetInputData(triangles.GetOutput())
+	mass.Update()
+	exact = sum(O.bodies[i].shape.volume() for i in ids[:2]) + sum(4 / 3 * math.pi * O.bodies[m].shape.radius**3 for m in O.bodies[ids[2]].shape.members.keys())
+	print("checkScenarioVtk: VTK reader: %d polygons, %d boundary or non-manifold edges, volume %.6g vs %.6g (%+.2f %%)" %
+	      (mesh.GetNumberOfPolys(), edges.GetOutput().GetNumberOfLines(), mass.GetVolume(), exact, 100 * (mass.GetVolume() / exact - 1)))
+	check(edges.GetOutput().GetNumberOfLines() == 0, "vtkFeatureEdges finds %d open or non-manifold edges" % edges.GetOutput().GetNumberOfLines())
+	check(abs(mass.GetVolume() / exact - 1) < 0.01, "vtkMassProperties volume %g, exact %g" % (mass.GetVolume(), exact))
+
+	contactsPath = particlesPath.replace('particles_', 'contacts_')
+	reader = vtk.vtkPolyDataReader()
+	reader.SetFileName(contactsPath)
+	reader.Update()
+	network = reader.GetOutput()
+	loaded = [i for i in O.interactions if i.isReal and i.phys.normalForce.norm() > 0]
+	print("checkScenarioVtk: contact network: %d lines, %d loaded interactions" % (network.GetNumberOfLines(), len(loaded)))
+	check(network.GetNumberOfLines() == len(loaded) >= 3, "contact lines %d, loaded interactions %d (>= 3: floor, the pair, the clump's middle member)" %
+	      (network.GetNumberOfLines(), len(loaded)))
+	forces = network.GetCellData().GetArray('normalForce')
+	written = sorted(round(np.linalg.norm(forces.GetTuple3(k)), 9) for k in range(network.GetNumberOfLines()))
+	expected = sorted(round(i.phys.normalForce.norm(), 9) for i in loaded)
+	check(np.allclose(written, expected, rtol=1e-6), "normal forces in the file %s, of the interactions %s" % (written, expected))
+	for name in ('particles.pvd', 'contacts.pvd'):
+		entries = ElementTree.parse(os.path.join(writer.out, name)).getroot().findall('./Collection/DataSet')
+		times = [float(e.get('timestep')) for e in entries]
+		check(len(entries) == 2 and times[0] < times[1] and np.isclose(times[1], O.time), "%s lists %s" % (name, times))
+		for e in entries:
+			check(os.path.isfile(os.path.join(writer.out, e.get('file'))), "%s lists a missing file %s" % (name, e.get('file')))
+	print("checkScenarioVtk: particles.pvd and contacts.pvd list both snapshots at t = %s s" % times)
+
+
 try:
 	_vtkCheck()
+	_vtkReaderCheck()
 finally:
 	O.reset()

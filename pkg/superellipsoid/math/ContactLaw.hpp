@@ -23,6 +23,9 @@ double effectiveShear(double young1, double poisson1, double young2, double pois
 
 enum class NormalModel { hertzMindlin, linear };
 
+// Rolling dashpot ratio eta_r [-] recommended by Ai et al. (2011), the default of every rolling resistance.
+constexpr double recommendedRollingDamping = 0.3;
+
 struct ContactParameters {
 	NormalModel model { NormalModel::hertzMindlin };
 	double      effectiveYoung { 0 };  // E* [Pa] (Hertz-Mindlin)
@@ -33,7 +36,7 @@ struct ContactParameters {
 	double      dampingShear { 0 };
 	double      friction { 0 };        // Coulomb coefficient tan(phi) [-]
 	double      rollingFriction { 0 }; // rolling resistance coefficient mu_r [-]; 0 disables it
-	double      rollingDamping { 0.3 }; // rolling dashpot ratio eta_r [-] (Ai et al. 2011)
+	double      rollingDamping { recommendedRollingDamping }; // rolling dashpot ratio eta_r [-]
 };
 
 struct ContactKinematics {

@@ -1,12 +1,16 @@
 #include "Conversions.hpp"
 #include "Superellipsoid.hpp"
+#include "SuperellipsoidLaw.hpp"
 #include "AbiGuard.hpp"
+#include "FunctorErrors.hpp"
 #include <core/Aabb.hpp>
+#include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
 #include <pkg/common/Facet.hpp>
 #include <pkg/common/Sphere.hpp>
 #include <array>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 namespace yade {
@@ -39,18 +43,46 @@ Vector3r Superellipsoid::normal(const Vector3r& p) const { return toYade(sqmath:
 Vector3r Superellipsoid::supportPoint(const Vector3r& d) const { return toYade(sqmath::supportPoint(shapeParams, toMath(d))); }
 Vector3r Superellipsoid::surfacePoint(Real eta, Real omega) const { return toYade(sqmath::surfacePoint(shapeParams, eta, omega)); }
 
-void Bo1_Superellipsoid_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>& bound, const Se3r& se3, const Body*)
+namespace functorErrors {
+	namespace {
+		std::mutex  mutex;
+		std::string first;
+	}
+
+	void record(const std::string& message) noexcept
+	{
+		try {
+			const std::lock_guard<std::mutex> lock(mutex);
+			if (first.empty()) first = message;
+		} catch (...) { // out of memory: the error cannot be kept
+		}
+	}
+
+	void rethrowRecorded()
+	{
+		std::string message;
+		{
+			const std::lock_guard<std::mutex> lock(mutex);
+			message.swap(first);
+		}
+		if (!message.empty()) throw std::runtime_error(message);
+	}
+}
+
+void Bo1_Superellipsoid_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>& bound, const Se3r& se3, const Body* body)
 {
-	if (scene->isPeriodic) throw std::runtime_error("Bo1_Superellipsoid_Aabb: periodic cells are not supported.");
-	auto&              se = static_cast<Superellipsoid&>(*shape);
-	const Quaternionr& q  = se3.orientation;
-	Vector3r           halfSize = toYade(sqmath::aabbHalfExtents(se.params(), toMath(q)));
-	if (rotationMargin > 0) halfSize = (halfSize.array() + rotationMargin * se.boundingRadius()).min(se.boundingRadius()).matrix();
-	if (aabbEnlargeFactor > 0) halfSize *= aabbEnlargeFactor;
-	se.boundOrientation = q;
-	if (!bound) bound = shared_ptr<Bound>(new Aabb);
-	bound->min = se3.position - halfSize;
-	bound->max = se3.position + halfSize;
+	functorErrors::guarded("Bo1_Superellipsoid_Aabb", [&] {
+		if (scene->isPeriodic) throw std::runtime_error("periodic cells are not supported");
+		auto&              se       = static_cast<Superellipsoid&>(*shape);
+		const Quaternionr& q        = se3.orientation;
+		Vector3r           halfSize = toYade(sqmath::aabbHalfExtents(se.params(), toMath(q)));
+		if (rotationMargin > 0) halfSize = (halfSize.array() + rotationMargin * se.boundingRadius()).min(se.boundingRadius()).matrix();
+		if (aabbEnlargeFactor > 0) halfSize *= aabbEnlargeFactor;
+		if (boundOrientations && body && size_t(body->id) < boundOrientations->size()) (*boundOrientations)[body->id] = q; // distinct ids: no race
+		if (!bound) bound = shared_ptr<Bound>(new Aabb);
+		bound->min = se3.position - halfSize;
+		bound->max = se3.position + halfSize;
+	});
 }
 
 } // namespace yade
@@ -95,8 +127,7 @@ namespace {
 		Vector3r   normal;
 	};
 
-	// For each body id, the bit mask of the facet's edges shared with a coplanar facet (bit i: edge from vertex i to
-	// vertex i+1); the super-ellipsoid-facet functor lets only one of them carry a flat contact across such an edge.
+	// The table of CoplanarFacetEdges for the scene's facets.
 	std::vector<unsigned char> findCoplanarFacetEdges(const Scene& scene)
 	{
 		std::vector<unsigned char>                masks(scene.bodies->size(), 0);
@@ -124,26 +155,56 @@ namespace {
 
 void SuperellipsoidCollider::action()
 {
-	if (scene->bodies->size() != coplanarEdges.size()) coplanarEdges = findCoplanarFacetEdges(*scene);
+	refuseInvalidScene();
+	if (!coplanarEdges || scene->bodies->size() != coplanarEdges->size())
+		coplanarEdges = boost::make_shared<const std::vector<unsigned char>>(findCoplanarFacetEdges(*scene));
 	if (verletDist < 0) {
 		const Real size = smallestParticleSize(*scene);
 		verletDist      = math::isinf(size) ? 0 : math::abs(verletDist) * size;
 	}
-	const Real margin = verletDist > 0 ? rotationMargin : 0; // without stride the collider runs every step
-	for (const auto& f : boundDispatcher->functors)
-		if (auto* bo1 = dynamic_cast<Bo1_Superellipsoid_Aabb*>(f.get())) bo1->rotationMargin = margin;
+	boundOrientations.resize(scene->bodies->size(), Quaternionr::Identity());
+	shareWithFunctors();
 	InsertionSortCollider::action();
+	functorErrors::rethrowRecorded();
 }
 
-unsigned SuperellipsoidCollider::coplanarFacetEdges(Body::id_t id) const { return size_t(id) < coplanarEdges.size() ? coplanarEdges[id] : 0; }
+void SuperellipsoidCollider::refuseInvalidScene() const
+{
+	for (const auto& b : *scene->bodies) {
+		if (!b) continue;
+		if (!b->state->pos.allFinite() || !b->state->ori.coeffs().allFinite())
+			throw std::runtime_error("SuperellipsoidCollider: body " + std::to_string(b->id) + " has a non-finite position or orientation (state.pos, state.ori)");
+		if (scene->isPeriodic && dynamic_cast<const Superellipsoid*>(b->shape.get()))
+			throw std::runtime_error("SuperellipsoidCollider: super-ellipsoids in a periodic cell (O.periodic) are not supported");
+	}
+	for (const auto& e : scene->engines)
+		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get()))
+			for (const auto& f : loop->physDispatcher->functors)
+				if (const auto* ip2 = dynamic_cast<const Ip2_FrictMat_FrictMat_SuperellipsoidPhys*>(f.get())) ip2->requireUsableWith(*loop->geomDispatcher);
+}
+
+// The bound functors get the rotation margin and the per-body orientation record, the facet contact functors the table of
+// coplanar facet edges (set here, serially, before the parallel loops that read them).
+void SuperellipsoidCollider::shareWithFunctors()
+{
+	const Real margin = verletDist > 0 ? rotationMargin : 0; // without stride the collider runs every step
+	for (const auto& f : boundDispatcher->functors)
+		if (auto* bo1 = dynamic_cast<Bo1_Superellipsoid_Aabb*>(f.get())) {
+			bo1->rotationMargin    = margin;
+			bo1->boundOrientations = &boundOrientations;
+		}
+	for (const auto& e : scene->engines)
+		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get()))
+			for (const auto& f : loop->geomDispatcher->functors)
+				if (auto* facetFunctor = dynamic_cast<CoplanarFacetEdges*>(f.get())) facetFunctor->table = coplanarEdges;
+}
 
 bool SuperellipsoidCollider::isActivated()
 {
 	if (InsertionSortCollider::isActivated()) return true;
 	for (const auto& b : *scene->bodies) {
-		if (!b || !b->shape || !b->bound) continue;
-		const auto* se = dynamic_cast<const Superellipsoid*>(b->shape.get());
-		if (se && rotationAngle(se->boundOrientation, b->state->ori) > rotationMargin) return true;
+		if (!b || !b->shape || !b->bound || !dynamic_cast<const Superellipsoid*>(b->shape.get())) continue;
+		if (size_t(b->id) >= boundOrientations.size() || rotationAngle(boundOrientations[b->id], b->state->ori) > rotationMargin) return true;
 	}
 	return false;
 }

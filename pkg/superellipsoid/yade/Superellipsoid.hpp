@@ -25,8 +25,6 @@ public:
 	Vector3r supportPoint(const Vector3r& localDirection) const;
 	Vector3r surfacePoint(Real eta, Real omega) const;
 
-	// Orientation of the body when its bound was last computed (for the rotation trigger of SuperellipsoidCollider).
-	Quaternionr boundOrientation { Quaternionr::Identity() };
 
 private:
 	sqmath::ShapeParams shapeParams;
@@ -64,6 +62,8 @@ REGISTER_SERIALIZABLE(Superellipsoid);
 class Bo1_Superellipsoid_Aabb : public BoundFunctor {
 public:
 	void go(const shared_ptr<Shape>& shape, shared_ptr<Bound>& bound, const Se3r& se3, const Body* body) override;
+	// Per body id, the orientation its bound was made for (owned and sized by SuperellipsoidCollider; none without one).
+	std::vector<Quaternionr>* boundOrientations { nullptr };
 	FUNCTOR1D(Superellipsoid);
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(Bo1_Superellipsoid_Aabb, BoundFunctor,
@@ -77,15 +77,25 @@ public:
 };
 REGISTER_SERIALIZABLE(Bo1_Superellipsoid_Aabb);
 
+// Per body id, the bit mask of a facet's edges shared with a coplanar facet (bit i: edge from vertex i to vertex i+1),
+// given by SuperellipsoidCollider to the facet contact functors, which let only one facet carry a flat contact across such
+// an edge.
+class CoplanarFacetEdges {
+public:
+	unsigned edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
+	shared_ptr<const std::vector<unsigned char>> table;
+};
+
 class SuperellipsoidCollider : public InsertionSortCollider {
 public:
 	bool isActivated() override;
 	void action() override;
-	// Bit i set: edge i (vertex i to i+1) of facet `id` is shared with a coplanar facet. Found when the body count changes.
-	unsigned coplanarFacetEdges(Body::id_t id) const;
 
 private:
-	std::vector<unsigned char> coplanarEdges; // per body id
+	void refuseInvalidScene() const;
+	void shareWithFunctors();
+	shared_ptr<const std::vector<unsigned char>> coplanarEdges; // found when the body count changes
+	std::vector<Quaternionr>                     boundOrientations;
 
 public:
 	// clang-format off
@@ -96,7 +106,9 @@ public:
 		":yref:`Bo1_Superellipsoid_Aabb` functors that margin, and a negative :yref:`verletDist<InsertionSortCollider.verletDist>` "
 		"is relative to the smallest sphere radius or super-ellipsoid half-length (YADE's own counts spheres only). "
 		"When the number of bodies changes it also finds the edges shared by coplanar facets "
-		"(e.g. the diagonals of ``geom.facetBox`` faces), so that a flat contact across such an edge is counted once.",
+		"(e.g. the diagonals of ``geom.facetBox`` faces), so that a flat contact across such an edge is counted once. "
+		"It refuses, with RuntimeError from ``O.step()``/``O.run()``, a body with a non-finite position or orientation and "
+		"super-ellipsoids in a periodic cell (not supported), and reports there the errors its bound functors met.",
 		((Real, rotationMargin, 0.05, , "Rotation [rad] allowed between collider runs when the verlet stride is active."))
 	);
 	// clang-format on

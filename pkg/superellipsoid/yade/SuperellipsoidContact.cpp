@@ -1,17 +1,19 @@
 #include "Conversions.hpp"
 #include "SuperellipsoidContact.hpp"
+#include "FunctorErrors.hpp"
 #include <core/Interaction.hpp>
 #include <core/Scene.hpp>
 #include <omp.h>
+#include <optional>
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidGeom)(Ig2_Superellipsoid_Base)(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom)(
+YADE_PLUGIN((SuperellipsoidGeom)(Ig2_Superellipsoid_Base)(Ig2_Superellipsoid_Newton)(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom)(
         Ig2_Sphere_Superellipsoid_SuperellipsoidGeom)(Ig2_Wall_Superellipsoid_SuperellipsoidGeom)(Ig2_Facet_Superellipsoid_SuperellipsoidGeom)(
         Ig2_Box_Superellipsoid_SuperellipsoidGeom)(Ig2_Sphere_Sphere_SuperellipsoidGeom)(Ig2_Wall_Sphere_SuperellipsoidGeom)(
         Ig2_Facet_Sphere_SuperellipsoidGeom)(Ig2_Box_Sphere_SuperellipsoidGeom));
 
-CREATE_LOGGER(Ig2_Superellipsoid_Base);
+CREATE_LOGGER(Ig2_Superellipsoid_Newton);
 
 namespace {
 	sqmath::Pose poseOf(const State& s, const Vector3r& shift = Vector3r::Zero()) { return { toMath(s.pos + shift), toMath(s.ori) }; }
@@ -100,9 +102,9 @@ boost::python::dict SolverCounters::toDict() const
 
 void SolverCounters::reset() { std::fill(perThread.begin(), perThread.end(), PerThread()); }
 
-/* Ig2_Superellipsoid_Base */
+/* Ig2_Superellipsoid_Base, Ig2_Superellipsoid_Newton */
 
-sqmath::SolverSettings Ig2_Superellipsoid_Base::settings() const { return { relativeTolerance, maxIterations }; }
+sqmath::SolverSettings Ig2_Superellipsoid_Newton::settings() const { return { relativeTolerance, maxIterations }; }
 
 sqmath::HertzRadii Ig2_Superellipsoid_Base::hertzRadiiFor(
         const sqmath::Mat3& k1, const sqmath::Mat3& k2, const sqmath::ContactPoint& contact, Real sizeScale, const sqmath::PlacedShape& body1,
@@ -111,7 +113,7 @@ sqmath::HertzRadii Ig2_Superellipsoid_Base::hertzRadiiFor(
 	return sqmath::contactHertzRadii(k1, k2, contact.normal, contact.depth, minHertzRadiusFactor * sizeScale, body1, body2);
 }
 
-void Ig2_Superellipsoid_Base::record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2)
+void Ig2_Superellipsoid_Newton::record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2)
 {
 	counters.record(contact.iterations, contact.converged);
 	if (!contact.converged && !failureLogged.exchange(true))
@@ -161,7 +163,7 @@ namespace {
 	        Functor&                       functor,
 	        const sqmath::ShapeParams&     p1,
 	        const sqmath::ShapeParams&     p2,
-	        const sqmath::Mat3&            sphereCurvature1, // used when body 1 is a sphere (non-zero), else computed
+	        const std::optional<sqmath::Mat3>& sphereCurvature1, // body 1's constant curvature when it is a sphere
 	        Real                           sizeScale,
 	        const State&                   s1,
 	        const State&                   s2,
@@ -178,7 +180,7 @@ namespace {
 		if (!contact.converged) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
 		sqmath::HertzRadii radii {};
 		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
-			const sqmath::Mat3        k1 = sphereCurvature1.isZero() ? sqmath::globalCurvature(p1, pose1, contact.point1) : sphereCurvature1;
+			const sqmath::Mat3        k1 = sphereCurvature1 ? *sphereCurvature1 : sqmath::globalCurvature(p1, pose1, contact.point1);
 			const sqmath::PlacedShape body1 { &p1, pose1.orientation }, body2 { &p2, pose2.orientation };
 			radii = functor.hertzRadiiFor(k1, sqmath::globalCurvature(p2, pose2, contact.point2), contact, sizeScale, body1, &body2);
 		}
@@ -199,17 +201,21 @@ bool Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom::go(
         const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
         const shared_ptr<Interaction>& c)
 {
-	const Real sizeScale = std::min(boundingRadiusOf(shape1), boundingRadiusOf(shape2));
-	return solvePair(*this, paramsOf(shape1), paramsOf(shape2), sqmath::Mat3::Zero(), sizeScale, s1, s2, shift2, force, c);
+	return functorErrors::guarded("Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom", [&] {
+		const Real sizeScale = std::min(boundingRadiusOf(shape1), boundingRadiusOf(shape2));
+		return solvePair(*this, paramsOf(shape1), paramsOf(shape2), std::nullopt, sizeScale, s1, s2, shift2, force, c);
+	});
 }
 
 bool Ig2_Sphere_Superellipsoid_SuperellipsoidGeom::go(
         const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
         const shared_ptr<Interaction>& c)
 {
-	const Real radius    = static_cast<const Sphere&>(*shape1).radius;
-	const Real sizeScale = std::min(radius, boundingRadiusOf(shape2));
-	return solvePair(*this, sphereAsSuperellipsoid(radius), paramsOf(shape2), sphereCurvature(radius), sizeScale, s1, s2, shift2, force, c);
+	return functorErrors::guarded("Ig2_Sphere_Superellipsoid_SuperellipsoidGeom", [&] {
+		const Real radius    = static_cast<const Sphere&>(*shape1).radius;
+		const Real sizeScale = std::min(radius, boundingRadiusOf(shape2));
+		return solvePair(*this, sphereAsSuperellipsoid(radius), paramsOf(shape2), sphereCurvature(radius), sizeScale, s1, s2, shift2, force, c);
+	});
 }
 
 /* Spheres */
@@ -218,19 +224,21 @@ bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
         const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
         const shared_ptr<Interaction>& c)
 {
-	const Real     r1 = static_cast<const Sphere&>(*shape1).radius, r2 = static_cast<const Sphere&>(*shape2).radius;
-	const Vector3r d  = s2.pos + shift2 - s1.pos;
-	const Real     distance = d.norm();
-	if (!force && !c->isReal() && distance >= r1 + r2) return false;
-	sqmath::ContactPoint contact;
-	contact.normal       = distance > 0 ? toMath(d / distance) : sqmath::Vec3::UnitZ();
-	contact.depth        = r1 + r2 - distance;
-	contact.overlapping  = contact.depth > 0;
-	contact.point1       = toMath(s1.pos) + r1 * contact.normal;
-	contact.point2       = toMath(s2.pos + shift2) - r2 * contact.normal;
-	contact.contactPoint = 0.5 * (contact.point1 + contact.point2);
-	const Real radius = r1 * r2 / (r1 + r2);
-	return store(contact, s1, s2, { radius, radius, 1 }, force, c);
+	return functorErrors::guarded("Ig2_Sphere_Sphere_SuperellipsoidGeom", [&] {
+		const Real     r1 = static_cast<const Sphere&>(*shape1).radius, r2 = static_cast<const Sphere&>(*shape2).radius;
+		const Vector3r d  = s2.pos + shift2 - s1.pos;
+		const Real     distance = d.norm();
+		if (!force && !c->isReal() && distance >= r1 + r2) return false;
+		sqmath::ContactPoint contact;
+		contact.normal       = distance > 0 ? toMath(d / distance) : sqmath::Vec3::UnitZ();
+		contact.depth        = r1 + r2 - distance;
+		contact.overlapping  = contact.depth > 0;
+		contact.point1       = toMath(s1.pos) + r1 * contact.normal;
+		contact.point2       = toMath(s2.pos + shift2) - r2 * contact.normal;
+		contact.contactPoint = 0.5 * (contact.point1 + contact.point2);
+		const Real radius = r1 * r2 / (r1 + r2);
+		return store(contact, s1, s2, { radius, radius, 1 }, force, c);
+	});
 }
 
 /* Boundaries: analytic, body 1 is flat (zero curvature) */
@@ -274,15 +282,6 @@ namespace {
 		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
 	}
 
-	// Bit mask of the facet's edges shared with coplanar facets, as found by the scene's SuperellipsoidCollider (none
-	// without one). A scan of the few engines, cheaper than the contact itself.
-	unsigned coplanarEdgesOf(const Scene& scene, Body::id_t facetId)
-	{
-		for (const auto& e : scene.engines)
-			if (const auto* c = dynamic_cast<const SuperellipsoidCollider*>(e.get())) return c->coplanarFacetEdges(facetId);
-		return 0;
-	}
-
 	template <class Functor>
 	bool facetContact(Functor& functor, const Facet& facet, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
 	                  const shared_ptr<Interaction>& c)
@@ -292,7 +291,7 @@ namespace {
 		const sqmath::Vec3 v0 = origin + ori * toMath(facet.vertices[0]), v1 = origin + ori * toMath(facet.vertices[1]),
 		                   v2 = origin + ori * toMath(facet.vertices[2]);
 		const sqmath::Pose pose    = poseOf(s2, shift2);
-		const auto         contact = sqmath::superellipsoidTriangle(particle.params, pose, v0, v1, v2, coplanarEdgesOf(*functor.scene, c->getId1()));
+		const auto         contact = sqmath::superellipsoidTriangle(particle.params, pose, v0, v1, v2, functor.edgesOf(c->getId1()));
 		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
 	}
 
@@ -312,8 +311,10 @@ namespace {
 	        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force, \
 	        const shared_ptr<Interaction>& c)                                                                                                      \
 	{                                                                                                                                              \
-		return contactFunction(                                                                                                                    \
-		        *this, static_cast<const BoundaryShape&>(*shape1), particleOf(static_cast<const ParticleShape&>(*shape2)), s1, s2, shift2, force, c); \
+		return functorErrors::guarded(#Functor, [&] {                                                                                             \
+			return contactFunction(                                                                                                            \
+			        *this, static_cast<const BoundaryShape&>(*shape1), particleOf(static_cast<const ParticleShape&>(*shape2)), s1, s2, shift2, force, c); \
+		});                                                                                                                                \
 	}
 
 SUPERELLIPSOID_BOUNDARY_GO(Ig2_Wall_Superellipsoid_SuperellipsoidGeom, Wall, Superellipsoid, wallContact)

@@ -71,21 +71,16 @@ private:
 	std::vector<PerThread> perThread;
 };
 
-// Common settings, Hertz radius bounds and statistics of the super-ellipsoid geometry functors.
+// Hertz radius bounds and contact storage of the SuperellipsoidGeom functors.
 class Ig2_Superellipsoid_Base : public IGeomFunctor {
 public:
 	sqmath::HertzRadii hertzRadiiFor(const sqmath::Mat3& curvature1, const sqmath::Mat3& curvature2, const sqmath::ContactPoint& contact, Real sizeScale,
 	                                 const sqmath::PlacedShape& body1, const sqmath::PlacedShape* body2 = nullptr) const;
-	sqmath::SolverSettings settings() const;
 	// Stores a solved contact in the interaction; returns what IGeomFunctor::go must return.
 	bool store(const sqmath::ContactPoint& contact, const State& s1, const State& s2, const sqmath::HertzRadii& radii, bool force, const shared_ptr<Interaction>& c);
-	// Counts a Newton solve; logs the first failure only.
-	void record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2);
-	SolverCounters          counters;
-	std::atomic<bool>       failureLogged { false };
 
 	// clang-format off
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Superellipsoid_Base, IGeomFunctor,
+	YADE_CLASS_BASE_DOC_ATTRS(Ig2_Superellipsoid_Base, IGeomFunctor,
 		"Base of the :yref:`SuperellipsoidGeom` functors. The Hertz radii come from Hertz's elliptical solution (Johnson 1985, "
 		"4.2) for the principal relative curvatures :math:`k_1, k_2` (eigenvalues of the sum of both surfaces' curvature "
 		"tensors in the contact plane): :yref:`hertzRadius<SuperellipsoidGeom.hertzRadius>` makes the normal force exact, "
@@ -94,20 +89,39 @@ public:
 		"than the bodies: along each principal direction :math:`k \\geq \\delta / w^2`, with :math:`w` the particles' "
 		"smaller half-width in that direction, which makes a flat face a contact linear in the overlap, "
 		":math:`F = 4/3 E^* \\sqrt{w_1 w_2} \\delta`, the scaling of a flat punch. Both radii are at least "
-		"minHertzRadiusFactor times the smaller particle's bounding radius (sharp edges).",
-		((Real, relativeTolerance, 1e-6, , "Newton stops when its step is below relativeTolerance * min(a, b, c) of the smaller body [-]."))
-		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve."))
-		((Real, minHertzRadiusFactor, 0.01, , "Lower bound of the Hertz radii, relative to the smaller particle's bounding radius [-].")),
-		/*ctor*/,
-		.def("stats", &Ig2_Superellipsoid_Base::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures.")
-		.def("resetStats", &Ig2_Superellipsoid_Base::resetStats, "Zero the Newton statistics.")
+		"minHertzRadiusFactor times the smaller particle's bounding radius (sharp edges). An error met inside the "
+		"interaction loop is reported by :yref:`ContactBookkeeper` as a RuntimeError from ``O.step()``/``O.run()``.",
+		((Real, minHertzRadiusFactor, 0.01, , "Lower bound of the Hertz radii, relative to the smaller particle's bounding radius [-]."))
 	);
 	// clang-format on
-	boost::python::dict stats() const { return counters.toDict(); }
-	void                resetStats() { counters.reset(); }
-	DECLARE_LOGGER;
 };
 REGISTER_SERIALIZABLE(Ig2_Superellipsoid_Base);
+
+// Settings and statistics of the functors that solve for deepest points by Newton (super-ellipsoid pairs, sphere and
+// super-ellipsoid); the boundary and sphere-sphere functors are analytic.
+class Ig2_Superellipsoid_Newton : public Ig2_Superellipsoid_Base {
+public:
+	sqmath::SolverSettings settings() const;
+	// Counts a Newton solve; logs the first failure only.
+	void                record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2);
+	SolverCounters      counters;
+	std::atomic<bool>   failureLogged { false };
+	boost::python::dict stats() const { return counters.toDict(); }
+	void                resetStats() { counters.reset(); }
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Superellipsoid_Newton, Ig2_Superellipsoid_Base,
+		"Base of the functors that find deepest points by the Newton solver (deepest-point method of You & Zhao 2018).",
+		((Real, relativeTolerance, 1e-6, , "Newton stops when its step is below relativeTolerance * min(a, b, c) of the smaller body [-]."))
+		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve.")),
+		/*ctor*/,
+		.def("stats", &Ig2_Superellipsoid_Newton::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures.")
+		.def("resetStats", &Ig2_Superellipsoid_Newton::resetStats, "Zero the Newton statistics.")
+	);
+	// clang-format on
+	DECLARE_LOGGER;
+};
+REGISTER_SERIALIZABLE(Ig2_Superellipsoid_Newton);
 
 #define SUPERELLIPSOID_IG2_GO                                                                                                                        \
 	bool go(const shared_ptr<Shape>& shape1,                                                                                                      \
@@ -118,17 +132,17 @@ REGISTER_SERIALIZABLE(Ig2_Superellipsoid_Base);
 	        const bool&              force,                                                                                                       \
 	        const shared_ptr<Interaction>& c) override;
 
-class Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+class Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Newton {
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off
-	YADE_CLASS_BASE_DOC(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+	YADE_CLASS_BASE_DOC(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Newton,
 		"Contact of two :yref:`Superellipsoid` bodies by the deepest-point method (You & Zhao 2018): the deepest point of each "
 		"body inside the other minimises the other's potential on its surface (Lagrange multiplier, Newton-Raphson), "
 		"warm-started from the previous step. Far pairs are rejected by bounding spheres and a separating-axis test first. "
 		"A cold start that fails is retried from other starts (support points along the centre line and the previous normal, "
 		"the surface points deepest in the other body). A solve that still does not converge, or a pair so deep that a "
-		"centre is inside the other body, is counted in :yref:`stats<Ig2_Superellipsoid_Base.stats>` (failures) and uses for "
+		"centre is inside the other body, is counted in :yref:`stats<Ig2_Superellipsoid_Newton.stats>` (failures) and uses for "
 		"that step the smallest support-function overlap over several axes (centre line, previous normal, both bodies' axes "
 		"and their cross products), which is finite, never a gap while the bodies overlap, and pushes them apart.");
 	// clang-format on
@@ -137,11 +151,11 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom);
 
-class Ig2_Sphere_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+class Ig2_Sphere_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Newton {
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off
-	YADE_CLASS_BASE_DOC(Ig2_Sphere_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+	YADE_CLASS_BASE_DOC(Ig2_Sphere_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Newton,
 		"Contact of a :yref:`Sphere` (body 1, also a clump member) with a :yref:`Superellipsoid` (body 2), by the same "
 		"deepest-point method with the sphere as a super-ellipsoid of equal half-lengths and indices 2.");
 	// clang-format on
@@ -164,7 +178,7 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Wall_Superellipsoid_SuperellipsoidGeom);
 
-class Ig2_Facet_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+class Ig2_Facet_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, public CoplanarFacetEdges {
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off
@@ -223,7 +237,7 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Wall_Sphere_SuperellipsoidGeom);
 
-class Ig2_Facet_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base {
+class Ig2_Facet_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, public CoplanarFacetEdges {
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off

@@ -1,9 +1,9 @@
 #include "Conversions.hpp"
 #include "SuperellipsoidLaw.hpp"
+#include "FunctorErrors.hpp"
 #include <core/InteractionLoop.hpp>
 #include <pkg/common/Facet.hpp>
 #include <core/Scene.hpp>
-#include <superellipsoid/math/ContactLaw.hpp>
 #include <stdexcept>
 
 namespace yade {
@@ -11,6 +11,17 @@ namespace yade {
 YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper));
 
 namespace {
+	void requireLinearStiffness(bool linear, Real normalStiffness)
+	{
+		if (linear && !(normalStiffness > 0)) throw std::runtime_error("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: linear=True needs normalStiffness > 0 [N/m].");
+	}
+
+	std::runtime_error needsSphereFunctor(const std::string& geometry)
+	{
+		return std::runtime_error("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: the contacts of " + geometry
+		                          + " are not SuperellipsoidGeom and need sphereFunctor (e.g. Ip2_FrictMat_FrictMat_MindlinPhys).");
+	}
+
 	void requireRestitution(Real e, const char* name)
 	{
 		if (!(e > 0 && e <= 1)) throw std::invalid_argument(std::string("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: ") + name + " must be in (0, 1], got " + std::to_string(e));
@@ -59,11 +70,27 @@ namespace {
 	const Body& massCarrier(const shared_ptr<Body>& b, Scene* scene) { return b->isClumpMember() ? *Body::byId(b->clumpId, scene) : *b; }
 }
 
+void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::postLoad(Ip2_FrictMat_FrictMat_SuperellipsoidPhys&)
+{
+	requireRestitution(restitution, "restitution");
+	if (shearRestitution >= 0) requireRestitution(shearRestitution, "shearRestitution");
+}
+
+void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::requireUsableWith(const IGeomDispatcher& geometry) const
+{
+	requireLinearStiffness(linear, normalStiffness);
+	if (sphereFunctor) return;
+	for (const auto& f : geometry.functors)
+		if (!dynamic_cast<const Ig2_Superellipsoid_Base*>(f.get())) throw needsSphereFunctor(f->getClassName());
+}
+
+// YADE asserts that an Ip2 made the physics: the cases that would throw here are refused before the loop by
+// requireUsableWith (SuperellipsoidCollider calls it), so an exception here is a bug, not bad input.
 void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& interaction)
 {
 	if (interaction->phys) return;
 	if (!dynamic_cast<SuperellipsoidGeom*>(interaction->geom.get())) {
-		if (!sphereFunctor) throw std::runtime_error("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: a " + interaction->geom->getClassName() + " contact needs sphereFunctor (e.g. Ip2_FrictMat_FrictMat_MindlinPhys).");
+		if (!sphereFunctor) throw needsSphereFunctor(interaction->geom->getClassName());
 		sphereFunctor->scene = scene;
 		sphereFunctor->go(m1, m2, interaction);
 		return;
@@ -71,6 +98,7 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	requireRestitution(restitution, "restitution");
 	const Real es = shearRestitution < 0 ? restitution : shearRestitution;
 	requireRestitution(es, "shearRestitution");
+	requireLinearStiffness(linear, normalStiffness);
 	const auto& mat1 = static_cast<const FrictMat&>(*m1);
 	const auto& mat2 = static_cast<const FrictMat&>(*m2);
 	auto        phys = shared_ptr<SuperellipsoidPhys>(new SuperellipsoidPhys);
@@ -81,7 +109,6 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	phys->rollingFriction        = rollingFriction;
 	phys->rollingDamping         = rollingDamping;
 	if (linear) {
-		if (!(normalStiffness > 0)) throw std::invalid_argument("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: linear=True needs normalStiffness > 0 [N/m].");
 		phys->linearNormalStiffness = normalStiffness;
 		phys->linearShearStiffness  = shearStiffnessRatio * normalStiffness;
 		phys->dampingNormal         = sqmath::linearDampingRatio(restitution);
@@ -94,6 +121,11 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 }
 
 bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* interaction)
+{
+	return functorErrors::guarded("Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin", [&] { return applyForces(ig, ip, interaction); });
+}
+
+bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* interaction)
 {
 	auto& geom = static_cast<SuperellipsoidGeom&>(*ig);
 	auto& phys = static_cast<SuperellipsoidPhys&>(*ip);
@@ -163,6 +195,7 @@ const PreviousContacts::FacetContact* PreviousContacts::coplanarFacetContact(Bod
 
 void ContactBookkeeper::action()
 {
+	functorErrors::rethrowRecorded(); // what the interaction loop's functors met
 	auto record = boost::make_shared<PreviousContacts>(scene->iter + 1);
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;

@@ -6,6 +6,7 @@
 #include <pkg/common/ElastMat.hpp>
 #include <core/GlobalEngine.hpp>
 #include <pkg/dem/FrictPhys.hpp>
+#include <superellipsoid/math/ContactLaw.hpp>
 #include <unordered_map>
 #include <vector>
 
@@ -27,7 +28,7 @@ public:
 		((Real, dampingNormal, 0, , "Normal damping ratio beta_n [-], from the coefficient of restitution."))
 		((Real, dampingShear, 0, , "Tangential damping ratio beta_s [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (0: none)."))
-		((Real, rollingDamping, 0.3, , "Rolling dashpot ratio eta_r [-]."))
+		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] (set by the Ip2)."))
 		((Vector3r, elasticShearForce, Vector3r::Zero(), , "Elastic part of the shear force on body 2 [N] (history)."))
 		((Vector3r, rollingMoment, Vector3r::Zero(), , "Spring part of the rolling resistance moment on body 2 [N m] (history)."))
 		((bool, sliding, false, , "Whether the contact slid (Coulomb limit) in the last step.")),
@@ -41,6 +42,10 @@ REGISTER_SERIALIZABLE(SuperellipsoidPhys);
 class Ip2_FrictMat_FrictMat_SuperellipsoidPhys : public IPhysFunctor {
 public:
 	void go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& interaction) override;
+	void postLoad(Ip2_FrictMat_FrictMat_SuperellipsoidPhys&);
+	// Throws std::runtime_error if contacts made by these geometry functors would fail in go() (inside the interaction
+	// loop, where YADE aborts): linear without stiffness, a foreign geometry type without sphereFunctor.
+	void requireUsableWith(const IGeomDispatcher& geometry) const;
 	FUNCTOR2D(FrictMat, FrictMat);
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_FrictMat_FrictMat_SuperellipsoidPhys, IPhysFunctor,
@@ -50,13 +55,13 @@ public:
 		":yref:`sphereFunctor<Ip2_FrictMat_FrictMat_SuperellipsoidPhys.sphereFunctor>`. "
 		"Damping ratios come from the coefficient of restitution: for Hertz-Mindlin by the fit of Thornton et al. (2013), "
 		"as YADE's :yref:`Ip2_FrictMat_FrictMat_MindlinPhys`, for the linear model exactly.",
-		((Real, restitution, 0.5, , "Normal coefficient of restitution e_n in (0, 1] [-]."))
-		((Real, shearRestitution, -1, , "Tangential coefficient e_s for the shear damping ratio [-]; negative: same as restitution."))
+		((Real, restitution, 0.5, Attr::triggerPostLoad, "Normal coefficient of restitution e_n in (0, 1] [-]; other values raise ValueError."))
+		((Real, shearRestitution, -1, Attr::triggerPostLoad, "Tangential coefficient e_s in (0, 1] for the shear damping ratio [-]; negative: same as restitution."))
 		((bool, linear, false, , "Use the linear spring-dashpot model (stiffnesses below) instead of Hertz-Mindlin."))
 		((Real, normalStiffness, 0, , "Normal stiffness of the linear model [N/m]; must be > 0 when linear."))
 		((Real, shearStiffnessRatio, 0.5, , "ks/kn of the linear model [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (elastic-plastic spring-dashpot of Ai et al. 2011, model C: k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n); 0 disables it."))
-		((Real, rollingDamping, 0.3, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
+		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
 		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (e.g. :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution for YADE's ScGeom functors); None (as in ``engines()``): such contacts are an error."))
 	);
 	// clang-format on
@@ -96,6 +101,7 @@ private:
 class Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin : public LawFunctor {
 public:
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
+	bool applyForces(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction);
 	// Published by ContactBookkeeper after each interaction loop, for the next; read-only during the loop.
 	shared_ptr<const PreviousContacts> previousContacts;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
@@ -131,7 +137,8 @@ public:
 		"shear force and rolling moment. ``superellipsoid.engines()`` places it after the interaction loop. Serial and in "
 		"the interactions' order, so the result does not depend on the number of threads. The record is not saved: in the "
 		"first step after ``O.load`` (or after adding the engine) clump-member contacts are damped as single contacts and "
-		"no facet history is handed over.");
+		"no facet history is handed over. It also reports, as a RuntimeError from ``O.step()``/``O.run()``, the first error "
+		"that the plugin's functors met inside the interaction loop (where an exception would abort the process).");
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(ContactBookkeeper);

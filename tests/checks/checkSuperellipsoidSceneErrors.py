@@ -1,0 +1,108 @@
+# -*- coding: utf-8
+# Invalid scene states that the plugin's functors meet inside YADE's OpenMP loops (where an exception aborts the whole
+# process: "terminate called after throwing ...") reach Python as an exception from O.step() and O.run(wait=True),
+# and the scene steps again once the cause is removed:
+# (a) a super-ellipsoid in a periodic cell (not supported);
+# (b) a body with a non-finite position (NaN), a sphere and a super-ellipsoid;
+# (c) a contact of another geometry type (YADE's own ScGeom functor added by hand) without the Ip2's sphereFunctor;
+# (d) a coefficient of restitution outside (0, 1] given to the Ip2, at construction and when set later: ValueError;
+# (e) the Ip2 switched to the linear law without a stiffness after engines() made it.
+#   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkSuperellipsoidSceneErrors.py
+import math
+
+from superellipsoid import engines, superellipsoid
+from superellipsoid.testing import check
+
+
+def _pile():
+	"""A wall and two touching super-ellipsoids resting on it, with the plugin's engines."""
+	O.reset()
+	O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+	O.bodies.append(utils.wall(0, axis=2, sense=1))
+	O.bodies.append(superellipsoid((0, 0, 0.0099), (0.02, 0.01, 0.01)))
+	O.bodies.append(superellipsoid((0, 0, 0.0298), (0.02, 0.01, 0.01)))
+	O.engines = engines(gravity=(0, 0, -9.81))
+	O.dt = 1e-6
+
+
+def _raises(action, exceptionType, needle, label):
+	"""Run action(); it must raise exceptionType whose message contains needle."""
+	try:
+		action()
+	except exceptionType as error:
+		check(needle in str(error), "%s: the message lacks %r: %s" % (label, needle, error))
+		print("checkSuperellipsoidSceneErrors: %-38s -> %s: %s" % (label, type(error).__name__, str(error)[:110]))
+		return
+	check(False, "%s: no %s raised" % (label, exceptionType.__name__))
+
+
+def _stepsAgain(label):
+	"""After the cause is removed the scene steps without error and stays finite."""
+	O.step()
+	O.run(5, True)
+	finite = all(math.isfinite(x) for b in O.bodies for x in list(b.state.pos) + list(b.state.vel))
+	check(finite, "%s: non-finite state after the scene was repaired" % label)
+
+
+def _periodic():
+	_pile()
+	O.periodic = True
+	O.cell.hSize = Matrix3(1, 0, 0, 0, 1, 0, 0, 0, 1)
+	_raises(O.step, RuntimeError, 'periodic', 'periodic cell, O.step()')
+	_raises(lambda: O.run(3, True), RuntimeError, 'periodic', 'periodic cell, O.run(wait=True)')
+
+
+def _nonFinite():
+	for kind in ('sphere', 'superellipsoid'):
+		_pile()
+		if kind == 'sphere':
+			O.bodies.append(utils.sphere((0.1, 0, 0.01), 0.01))
+		target = O.bodies[len(O.bodies) - 1]
+		saved = Vector3(target.state.pos)
+		target.state.pos = Vector3(float('nan'), 0, 0.01)
+		_raises(O.step, RuntimeError, 'non-finite', 'NaN position of a %s' % kind)
+		target.state.pos = saved
+		_stepsAgain('NaN position of a %s' % kind)
+
+
+def _foreignGeometry():
+	_pile()
+	O.bodies.append(utils.sphere((0.1, 0, 0.0099), 0.01))
+	O.bodies.append(utils.sphere((0.1, 0, 0.0298), 0.01))
+	loop = O.engines[2]
+	loop.geomDispatcher.functors = list(loop.geomDispatcher.functors) + [Ig2_Sphere_Sphere_ScGeom()]  # the last functor for a pair of types wins
+	_raises(O.step, RuntimeError, 'sphereFunctor', 'ScGeom contact without sphereFunctor')
+	loop.physDispatcher.functors[0].sphereFunctor = Ip2_FrictMat_FrictMat_MindlinPhys(en=MatchMaker(algo='val', val=0.5))
+	loop.lawDispatcher.functors = list(loop.lawDispatcher.functors) + [Law2_ScGeom_MindlinPhys_Mindlin()]
+	_stepsAgain('ScGeom contact with sphereFunctor')
+
+
+def _linearWithoutStiffness():
+	_pile()
+	ip2 = O.engines[2].physDispatcher.functors[0]
+	ip2.linear = True
+	_raises(O.step, RuntimeError, 'normalStiffness', 'linear law without normalStiffness')
+	ip2.normalStiffness = 1e5
+	_stepsAgain('linear law with normalStiffness')
+
+
+def _restitution():
+	for value in (0.0, 1.5, float('nan')):
+		_raises(lambda: Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=value), ValueError, 'restitution', 'Ip2(restitution=%r)' % value)
+	functor = Ip2_FrictMat_FrictMat_SuperellipsoidPhys()
+
+	def setBad():
+		functor.shearRestitution = 2.0
+
+	_raises(setBad, ValueError, 'shearRestitution', 'Ip2.shearRestitution = 2')
+
+
+try:
+	_periodic()
+	_nonFinite()
+	_foreignGeometry()
+	_restitution()
+	_linearWithoutStiffness()
+	print('checkSuperellipsoidSceneErrors: passed')
+finally:
+	O.reset()
