@@ -49,8 +49,10 @@ import numpy as np
 
 from yade import O, utils
 from yade.minieigenHP import Quaternion, Vector3
-from yade.wrapper import (FrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider, InteractionLoop, Ip2_FrictMat_FrictMat_MindlinPhys,
-                          Law2_ScGeom_MindlinPhys_Mindlin, NewtonIntegrator, Bo1_Sphere_Aabb, Bo1_Wall_Aabb, Ig2_Wall_Sphere_ScGeom, SuperellipsoidGeom)
+from yade.wrapper import (
+        FrictMat, ForceResetter, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider, InteractionLoop, Ip2_FrictMat_FrictMat_MindlinPhys,
+        Law2_ScGeom_MindlinPhys_Mindlin, NewtonIntegrator, Bo1_Sphere_Aabb, Bo1_Wall_Aabb, Ig2_Wall_Sphere_ScGeom, SuperellipsoidGeom
+)
 
 from superellipsoid import criticalTimeStep, engines, superellipsoid
 from superellipsoid import scenario
@@ -66,7 +68,9 @@ def parse():
 	parser.add_argument('--steps', type=int, default=200, help="InteractionLoop runs per timed sample")
 	parser.add_argument('--repeats', type=int, default=3)
 	parser.add_argument('--fresh-repeats', type=int, default=3)
-	parser.add_argument('--jitter', type=float, default=3e-4, help="displacement (relative to the smallest half-length) and rotation [rad] per step of warm-moving")
+	parser.add_argument(
+	        '--jitter', type=float, default=3e-4, help="displacement (relative to the smallest half-length) and rotation [rad] per step of warm-moving"
+	)
 	parser.add_argument('--swell', type=float, default=0.005, help="relative swelling of the frozen pile (sets the overlaps)")
 	parser.add_argument('--settle-time', type=float, default=0.5, help="simulated pouring time [s]")
 	parser.add_argument('--young', type=float, default=1e7)
@@ -99,20 +103,24 @@ def buildPile(kind, index, options):
 			ids.append(O.bodies.append(utils.sphere(centre, radius, material=mat)))
 		else:
 			ids.append(O.bodies.append(superellipsoid(centre, half, (index, index), scenario.randomOrientation(rng), mat)))
-	walls = O.bodies.append([
-	        utils.wall((0, 0, 0), axis=2, sense=1, material=mat),
-	        utils.wall((0, 0, 0), axis=0, sense=1, material=mat),
-	        utils.wall((width, 0, 0), axis=0, sense=-1, material=mat),
-	        utils.wall((0, 0, 0), axis=1, sense=1, material=mat),
-	        utils.wall((0, width, 0), axis=1, sense=-1, material=mat),
-	])
+	walls = O.bodies.append(
+	        [
+	                utils.wall((0, 0, 0), axis=2, sense=1, material=mat),
+	                utils.wall((0, 0, 0), axis=0, sense=1, material=mat),
+	                utils.wall((width, 0, 0), axis=0, sense=-1, material=mat),
+	                utils.wall((0, 0, 0), axis=1, sense=1, material=mat),
+	                utils.wall((0, width, 0), axis=1, sense=-1, material=mat),
+	        ]
+	)
 	gravity = (0, 0, -9.81)
 	if kind == 'sphere':  # YADE's own sphere loop
 		O.engines = [
 		        ForceResetter(),
 		        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist=-0.5),
-		        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True)], [Ip2_FrictMat_FrictMat_MindlinPhys(en=0.5, es=0.5)],
-		                        [Law2_ScGeom_MindlinPhys_Mindlin()]),
+		        InteractionLoop(
+		                [Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True)], [Ip2_FrictMat_FrictMat_MindlinPhys(en=0.5, es=0.5)],
+		                [Law2_ScGeom_MindlinPhys_Mindlin()]
+		        ),
 		        NewtonIntegrator(gravity=gravity, damping=0.4),
 		]
 	else:
@@ -143,8 +151,19 @@ def buildPile(kind, index, options):
 	collider.__call__()
 	O.step()
 	label = 'sphere' if kind == 'sphere' else 'se s=%g' % index
-	return {'scene': scene, 'ids': ids, 'kind': kind, 'index': index, 'label': label, 'collider': collider, 'settleWall': settleWall, 'dt': O.dt,
-	        'settleSteps': O.iter, 'layers': layers, 'side': side}
+	return {
+	        'scene': scene,
+	        'ids': ids,
+	        'kind': kind,
+	        'index': index,
+	        'label': label,
+	        'collider': collider,
+	        'settleWall': settleWall,
+	        'dt': O.dt,
+	        'settleSteps': O.iter,
+	        'layers': layers,
+	        'side': side
+	}
 
 
 def countContacts(pile):
@@ -178,8 +197,12 @@ def timedSteps(pile, mode, options):
 	if moving and 'jitter' not in pile:
 		rng = np.random.default_rng(options.seed + 17)
 		size = options.diameter / 2 if pile['kind'] == 'sphere' else min(O.bodies[ids[0]].shape.halfLengths)
-		pile['jitter'] = [(Vector3(*(options.jitter * size * d / np.linalg.norm(d))), Quaternion(Vector3(*(a / np.linalg.norm(a))), options.jitter),
-		                   Quaternion(Vector3(*(a / np.linalg.norm(a))), -options.jitter)) for d, a in zip(rng.normal(size=(len(ids), 3)), rng.normal(size=(len(ids), 3)))]
+		pile['jitter'] = [
+		        (
+		                Vector3(*(options.jitter * size * d / np.linalg.norm(d))), Quaternion(Vector3(*(a / np.linalg.norm(a))), options.jitter),
+		                Quaternion(Vector3(*(a / np.linalg.norm(a))), -options.jitter)
+		        ) for d, a in zip(rng.normal(size=(len(ids), 3)), rng.normal(size=(len(ids), 3)))
+		]
 	geoms = [I.geom for I in O.interactions if isinstance(I.geom, SuperellipsoidGeom)] if mode == 'cold' else None
 	t0, n0 = il.execTime, il.execCount
 	for step in range(options.steps):
@@ -228,8 +251,13 @@ def main():
 	for kind, index in kinds:
 		pile = buildPile(kind, index, options)
 		pile['contacts'], pile['pairs'] = countContacts(pile)
-		print("  %-8s poured in %.1f s wall (%d steps, dt %.3g s): %d contacts, %d pairs, %.2f contacts/particle" %
-		      (pile['label'], pile['settleWall'], pile['settleSteps'], pile['dt'], pile['contacts'], pile['pairs'], 2.0 * pile['contacts'] / options.particles), flush=True)
+		print(
+		        "  %-8s poured in %.1f s wall (%d steps, dt %.3g s): %d contacts, %d pairs, %.2f contacts/particle" % (
+		                pile['label'], pile['settleWall'], pile['settleSteps'], pile['dt'], pile['contacts'], pile['pairs'],
+		                2.0 * pile['contacts'] / options.particles
+		        ),
+		        flush=True
+		)
 		piles.append(pile)
 	modes = ['warm-static', 'warm-moving', 'cold']
 	samples = {(p['label'], m): [] for p in piles for m in modes + ['fresh']}
@@ -261,24 +289,44 @@ def main():
 	sphereReference = {'warm-static': 'warm-static', 'warm-moving': 'warm-moving', 'cold': 'warm-moving', 'fresh': 'fresh'}
 	rows = []
 	for pile in piles:
-		row = {'kind': pile['label'], 'shapeIndex': pile['index'], 'particles': options.particles, 'contacts': pile['contacts'], 'contactsAfterFresh': pile['contactsAfter'],
-		       'pairsVisited': pile['pairs'], 'timeStep': pile['dt']}
+		row = {
+		        'kind': pile['label'],
+		        'shapeIndex': pile['index'],
+		        'particles': options.particles,
+		        'contacts': pile['contacts'],
+		        'contactsAfterFresh': pile['contactsAfter'],
+		        'pairsVisited': pile['pairs'],
+		        'timeStep': pile['dt']
+		}
 		for mode in modes + ['fresh']:
 			values = samples[(pile['label'], mode)]
 			if not values:
 				continue
 			us = [v / 1e3 for v in values]
-			row[mode] = {'usPerContact': median(us), 'min': min(us), 'max': max(us), 'samples': us, 'ratioToSphere': median(values) / median(samples[('sphere', sphereReference[mode])])}
+			row[mode] = {
+			        'usPerContact': median(us),
+			        'min': min(us),
+			        'max': max(us),
+			        'samples': us,
+			        'ratioToSphere': median(values) / median(samples[('sphere', sphereReference[mode])])
+			}
 			stats = newton[(pile['label'], mode)]
 			if stats:
 				solvedPerStep = median([s['contactsSolved'] / s['steps'] for s in stats])
-				row[mode].update(meanIterationsPerPair=median([s['meanIterations'] for s in stats]), meanIterationsPerSolve=median([s['meanIterations'] for s in stats]) / 2,
-				                 maxIterationsPerPair=max(s['maxIterations'] for s in stats), failures=sum(s['failures'] for s in stats),
-				                 pairSolvesPerStep=solvedPerStep)
+				row[mode].update(
+				        meanIterationsPerPair=median([s['meanIterations'] for s in stats]),
+				        meanIterationsPerSolve=median([s['meanIterations'] for s in stats]) / 2,
+				        maxIterationsPerPair=max(s['maxIterations'] for s in stats),
+				        failures=sum(s['failures'] for s in stats),
+				        pairSolvesPerStep=solvedPerStep
+				)
 		rows.append(row)
 
 	print()
-	print("Contact cost per contact (InteractionLoop time / steps / contacts), medians of %d; sphere = YADE's Ig2_Sphere_Sphere_ScGeom + Mindlin loop" % options.repeats)
+	print(
+	        "Contact cost per contact (InteractionLoop time / steps / contacts), medians of %d; sphere = YADE's Ig2_Sphere_Sphere_ScGeom + Mindlin loop" %
+	        options.repeats
+	)
 	print()
 	print("| kind | contacts | solves/step | mode | us/contact | x sphere | Newton it./pair mean (max) | it./solve mean | failures |")
 	print("|---|---|---|---|---|---|---|---|---|")
@@ -289,8 +337,12 @@ def main():
 			r = row[mode]
 			it = "%.2f (%d)" % (r['meanIterationsPerPair'], r['maxIterationsPerPair']) if 'meanIterationsPerPair' in r else "-"
 			its = "%.2f" % r['meanIterationsPerSolve'] if 'meanIterationsPerSolve' in r else "-"
-			print("| %s | %d | %s | %s | %.3f | %.1f | %s | %s | %s |" % (row['kind'], row['contacts'], "%.0f" % r['pairSolvesPerStep'] if 'pairSolvesPerStep' in r else '-', mode,
-			                                                     r['usPerContact'], r['ratioToSphere'], it, its, r.get('failures', '-')))
+			print(
+			        "| %s | %d | %s | %s | %.3f | %.1f | %s | %s | %s |" % (
+			                row['kind'], row['contacts'], "%.0f" % r['pairSolvesPerStep'] if 'pairSolvesPerStep' in r else '-', mode,
+			                r['usPerContact'], r['ratioToSphere'], it, its, r.get('failures', '-')
+			        )
+			)
 	targets = []
 	for row in rows:
 		if row['shapeIndex'] is None:
@@ -303,8 +355,15 @@ def main():
 	print()
 	for t in targets:
 		print("%-55s %8.2f  %s" % (t['target'], t['value'], 'PASS' if t['pass'] else 'MISS'))
-	result = {'script': 'scripts/bench_contacts.py', 'date': datetime.datetime.now().isoformat(timespec='seconds'), 'command': ' '.join(['yade'] + sys.argv),
-	          'machine': machine(), 'options': vars(options), 'rows': rows, 'targets': targets}
+	result = {
+	        'script': 'scripts/bench_contacts.py',
+	        'date': datetime.datetime.now().isoformat(timespec='seconds'),
+	        'command': ' '.join(['yade'] + sys.argv),
+	        'machine': machine(),
+	        'options': vars(options),
+	        'rows': rows,
+	        'targets': targets
+	}
 	os.makedirs(options.out, exist_ok=True)
 	path = os.path.join(options.out, 'bench_contacts.json')
 	with open(path, 'w') as handle:

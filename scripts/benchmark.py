@@ -83,13 +83,15 @@ def material():
 
 
 def addWalls(mat, width):
-	return O.bodies.append([
-	        utils.wall((0, 0, 0), axis=2, sense=1, material=mat),
-	        utils.wall((0, 0, 0), axis=0, sense=1, material=mat),
-	        utils.wall((width[0], 0, 0), axis=0, sense=-1, material=mat),
-	        utils.wall((0, 0, 0), axis=1, sense=1, material=mat),
-	        utils.wall((0, width[1], 0), axis=1, sense=-1, material=mat),
-	])
+	return O.bodies.append(
+	        [
+	                utils.wall((0, 0, 0), axis=2, sense=1, material=mat),
+	                utils.wall((0, 0, 0), axis=0, sense=1, material=mat),
+	                utils.wall((width[0], 0, 0), axis=0, sense=-1, material=mat),
+	                utils.wall((0, 0, 0), axis=1, sense=1, material=mat),
+	                utils.wall((0, width[1], 0), axis=1, sense=-1, material=mat),
+	        ]
+	)
 
 
 def lattice(count, cell):
@@ -202,23 +204,43 @@ def runSize(count, options, scenes):
 		poses, width = beds['sph' if model == 'sph' else 'ell']
 		particles = buildFlow(model, poses, width, options, half)
 		models[model] = {'particles': particles, 'bodies': len(O.bodies), 'dt': O.dt, 'windows': []}
-		print("    %-5s built and pre-flowed in %.1f s wall: %d bodies, dt %.3g s, %d contacts" % (model, time.time() - start, len(O.bodies), O.dt, realContacts()), flush=True)
+		print(
+		        "    %-5s built and pre-flowed in %.1f s wall: %d bodies, dt %.3g s, %d contacts" %
+		        (model, time.time() - start, len(O.bodies), O.dt, realContacts()),
+		        flush=True
+		)
 	for rep in range(options.repeats):
 		for model in options.modelList:  # A B A B
 			O.switchToScene(scenes[model])
 			models[model]['windows'].append(timedWindow(options))
-		print("    window %d/%d: %s" % (rep + 1, options.repeats, '  '.join('%s %.2f ms/step' % (m, 1e3 * models[m]['windows'][-1]['wall'] / models[m]['windows'][-1]['steps'])
-		                                                                     for m in options.modelList)), flush=True)
+		print(
+		        "    window %d/%d: %s" % (
+		                rep + 1, options.repeats, '  '.join(
+		                        '%s %.2f ms/step' % (m, 1e3 * models[m]['windows'][-1]['wall'] / models[m]['windows'][-1]['steps'])
+		                        for m in options.modelList
+		                )
+		        ),
+		        flush=True
+		)
 	rows = {}
 	for model, data in models.items():
 		w = data['windows']
 		perStep = median([x['wall'] / x['steps'] for x in w])
 		contacts = median([x['contacts'] for x in w])
 		row = {
-		        'model': model, 'particles': data['particles'], 'bodies': data['bodies'], 'timeStep': data['dt'], 'threads': O.numThreads,
-		        'stepsPerWindow': w[0]['steps'], 'msPerStep': 1e3 * perStep, 'msPerStepAll': [1e3 * x['wall'] / x['steps'] for x in w],
-		        'wallPerSimulatedSecond': perStep / data['dt'], 'usPerParticleStep': 1e6 * perStep / data['particles'],
-		        'usPerContactStep': 1e6 * perStep / contacts if contacts else float('nan'), 'contacts': contacts, 'contactsPerParticle': contacts / data['particles'],
+		        'model': model,
+		        'particles': data['particles'],
+		        'bodies': data['bodies'],
+		        'timeStep': data['dt'],
+		        'threads': O.numThreads,
+		        'stepsPerWindow': w[0]['steps'],
+		        'msPerStep': 1e3 * perStep,
+		        'msPerStepAll': [1e3 * x['wall'] / x['steps'] for x in w],
+		        'wallPerSimulatedSecond': perStep / data['dt'],
+		        'usPerParticleStep': 1e6 * perStep / data['particles'],
+		        'usPerContactStep': 1e6 * perStep / contacts if contacts else float('nan'),
+		        'contacts': contacts,
+		        'contactsPerParticle': contacts / data['particles'],
 		        'engineShare': {k: median([x['engines'][k] / x['wall'] for x in w]) for k in w[0]['engines']},
 		}
 		if model == 'se':
@@ -241,7 +263,14 @@ def targets(results):
 		if not se:
 			continue
 		if 'ms5' in rows:
-			out.append({'target': 'N=%s: se per simulated second <= ms5' % size, 'value': rows['ms5']['ratioToSePerSimulatedSecond'], 'need': '>= 1', 'pass': se['wallPerSimulatedSecond'] <= rows['ms5']['wallPerSimulatedSecond']})
+			out.append(
+			        {
+			                'target': 'N=%s: se per simulated second <= ms5' % size,
+			                'value': rows['ms5']['ratioToSePerSimulatedSecond'],
+			                'need': '>= 1',
+			                'pass': se['wallPerSimulatedSecond'] <= rows['ms5']['wallPerSimulatedSecond']
+			        }
+			)
 		if 'ms17' in rows:
 			r = rows['ms17']['ratioToSePerSimulatedSecond']
 			out.append({'target': 'N=%s: ms17 / se per simulated second >= 3' % size, 'value': r, 'need': '>= 3', 'pass': r >= 3})
@@ -263,16 +292,24 @@ def printTable(result):
 	print("machine: %s, %s cores; threads: %s; date: %s" % (result['machine']['cpu'], result['machine']['cores'], result['threads'], result['date']))
 	print("command: `%s`" % result['command'])
 	print()
-	print("| N | model | bodies | dt [s] | ms/step | wall s per sim. s | us/particle-step | us/contact-step | contacts/particle | collider/IL/Newton % | Newton it./pair (max) fail | x se per step | x se per sim. s |")
+	print(
+	        "| N | model | bodies | dt [s] | ms/step | wall s per sim. s | us/particle-step | us/contact-step | contacts/particle | collider/IL/Newton % | Newton it./pair (max) fail | x se per step | x se per sim. s |"
+	)
 	print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 	for size, rows in result['results'].items():
 		for model, r in rows.items():
 			share = r['engineShare']
 			shares = '%.0f/%.0f/%.0f' % tuple(100 * share.get(k, 0) for k in ('SuperellipsoidCollider', 'InteractionLoop', 'NewtonIntegrator'))
-			newton = '%.2f (%d) %d' % (r['newtonMeanIterationsPerPair'], r['newtonMaxIterationsPerPair'], r['newtonFailures']) if 'newtonMeanIterationsPerPair' in r else '-'
-			print("| %s | %s | %d | %.3g | %.3f | %.1f | %.2f | %.3f | %.2f | %s | %s | %s | %s |" %
-			      (size, model, r['bodies'], r['timeStep'], r['msPerStep'], r['wallPerSimulatedSecond'], r['usPerParticleStep'], r['usPerContactStep'], r['contactsPerParticle'], shares,
-			       newton, '%.2f' % r['ratioToSePerStep'] if 'ratioToSePerStep' in r else '-', '%.2f' % r['ratioToSePerSimulatedSecond'] if 'ratioToSePerSimulatedSecond' in r else '-'))
+			newton = '%.2f (%d) %d' % (
+			        r['newtonMeanIterationsPerPair'], r['newtonMaxIterationsPerPair'], r['newtonFailures']
+			) if 'newtonMeanIterationsPerPair' in r else '-'
+			print(
+			        "| %s | %s | %d | %.3g | %.3f | %.1f | %.2f | %.3f | %.2f | %s | %s | %s | %s |" % (
+			                size, model, r['bodies'], r['timeStep'], r['msPerStep'], r['wallPerSimulatedSecond'], r['usPerParticleStep'],
+			                r['usPerContactStep'], r['contactsPerParticle'], shares, newton, '%.2f' % r['ratioToSePerStep'] if 'ratioToSePerStep'
+			                in r else '-', '%.2f' % r['ratioToSePerSimulatedSecond'] if 'ratioToSePerSimulatedSecond' in r else '-'
+			        )
+			)
 	print()
 	for t in result['targets']:
 		print("- %-50s %7.2f (need %s): %s" % (t['target'], t['value'], t['need'], 'PASS' if t['pass'] else 'MISS'))
@@ -300,7 +337,16 @@ def compareThreads(options):
 		for model, r1 in rows.items():
 			r2 = runs[2]['results'][size][model]
 			speedup = r1['msPerStep'] / r2['msPerStep']
-			summary.append({'size': size, 'model': model, 'j1': r1['msPerStep'], 'j2': r2['msPerStep'], 'speedup': speedup, 'threadsRecorded': (runs[1]['threads'], runs[2]['threads'])})
+			summary.append(
+			        {
+			                'size': size,
+			                'model': model,
+			                'j1': r1['msPerStep'],
+			                'j2': r2['msPerStep'],
+			                'speedup': speedup,
+			                'threadsRecorded': (runs[1]['threads'], runs[2]['threads'])
+			        }
+			)
 			print("| %s | %s | %.3f | %.3f | %.2f |" % (size, model, r1['msPerStep'], r2['msPerStep'], speedup))
 	for s in summary:
 		if s['model'] == 'se':
@@ -321,8 +367,15 @@ def main():
 	results = {}
 	for count in options.sizeList:
 		results[str(count)] = runSize(count, options, scenes)
-	result = {'script': 'scripts/benchmark.py', 'date': datetime.datetime.now().isoformat(timespec='seconds'), 'command': ' '.join(['yade', '-j%d' % O.numThreads, '-n', '-x'] + sys.argv),
-	          'machine': machine(), 'threads': O.numThreads, 'options': {k: v for k, v in vars(options).items()}, 'results': results}
+	result = {
+	        'script': 'scripts/benchmark.py',
+	        'date': datetime.datetime.now().isoformat(timespec='seconds'),
+	        'command': ' '.join(['yade', '-j%d' % O.numThreads, '-n', '-x'] + sys.argv),
+	        'machine': machine(),
+	        'threads': O.numThreads,
+	        'options': {k: v for k, v in vars(options).items()},
+	        'results': results
+	}
 	result['targets'] = targets(results)
 	printTable(result)
 	name = 'benchmark-%s%s.json' % (datetime.date.today().isoformat(), '-' + options.tag if options.tag else '')

@@ -81,7 +81,10 @@ def groupCases(runs):
 		models = {}
 		for run in group:
 			if modelLabel(run) in models:
-				sys.exit("compare.py: case '%s' has two %s runs: %s and %s" % (label, modelLabel(run), models[modelLabel(run)]['path'], run['path']))
+				sys.exit(
+				        "compare.py: case '%s' has two %s runs: %s and %s" %
+				        (label, modelLabel(run), models[modelLabel(run)]['path'], run['path'])
+				)
 			models[modelLabel(run)] = run
 		cases[label] = models
 	return cases
@@ -120,8 +123,21 @@ def comparisonRows(cases, quantities, references):
 				reference = referenceValue(references, label, quantity, models)
 				difference = value - reference if value is not None and reference is not None else None
 				relative = difference / abs(reference) if difference is not None and reference else None
-				rows.append(dict(case=label, model=model, quantity=quantity, value=value, reference=reference, difference=difference, relativeDifference=relative,
-				                 particles=run['particles'], steps=run['steps'], wallTime=run['wallTime'], timePerStep=run['timePerStep']))
+				rows.append(
+				        dict(
+				                case=label,
+				                model=model,
+				                quantity=quantity,
+				                value=value,
+				                reference=reference,
+				                difference=difference,
+				                relativeDifference=relative,
+				                particles=run['particles'],
+				                steps=run['steps'],
+				                wallTime=run['wallTime'],
+				                timePerStep=run['timePerStep']
+				        )
+				)
 	return rows
 
 
@@ -136,8 +152,10 @@ def writeMarkdown(path, cases, quantities, rows):
 	lookup = {(r['case'], r['model'], r['quantity']): r for r in rows}
 	lines = ["# Comparison of particle models", ""]
 	for label, models in cases.items():
-		lines += ["## %s" % label, "", "| model | particles | steps | wall time [s] | time/step [ms] | " + " | ".join(quantities) + " |",
-		          "|---" * (5 + len(quantities)) + "|"]
+		lines += [
+		        "## %s" % label, "", "| model | particles | steps | wall time [s] | time/step [ms] | " + " | ".join(quantities) + " |",
+		        "|---" * (5 + len(quantities)) + "|"
+		]
 		for model in sorted(models, key=modelOrder):
 			run = models[model]
 			cells = []
@@ -147,7 +165,10 @@ def writeMarkdown(path, cases, quantities, rows):
 				if row['difference'] is not None and (model != 'se' or row['difference'] != 0):
 					cell += " (%s, %s)" % (_format(row['difference']), _format(row['relativeDifference'], relative=True))
 				cells.append(cell)
-			lines.append("| %s | %d | %d | %.1f | %.3g | %s |" % (model, run['particles'], run['steps'], run['wallTime'], 1e3 * run['timePerStep'], " | ".join(cells)))
+			lines.append(
+			        "| %s | %d | %d | %.1f | %.3g | %s |" %
+			        (model, run['particles'], run['steps'], run['wallTime'], 1e3 * run['timePerStep'], " | ".join(cells))
+			)
 		lines.append("")
 	lines.append("Differences (absolute, relative) are from the reference: the se run of the case unless a reference value was supplied.")
 	with open(path, 'w') as handle:
@@ -194,7 +215,11 @@ def plotTiming(path, cases):
 	figure, axis = plt.subplots(figsize=(max(6, 1.2 * len(labels)), 4))
 	for n, model in enumerate(models):
 		positions = [k for k, label in enumerate(labels) if model in cases[label]]
-		axis.bar([k + (n - (len(models) - 1) / 2) * width for k in positions], [1e3 * cases[labels[k]][model]['timePerStep'] for k in positions], width, label=model)
+		axis.bar(
+		        [k + (n - (len(models) - 1) / 2) * width for k in positions], [1e3 * cases[labels[k]][model]['timePerStep'] for k in positions],
+		        width,
+		        label=model
+		)
 	axis.set_ylabel('wall time per step [ms]')
 	axis.set_xticks(range(len(labels)), labels, rotation=30, ha='right', fontsize=8)
 	axis.legend()
@@ -204,8 +229,11 @@ def plotTiming(path, cases):
 
 
 STUDY_QUANTITIES = {
-        'packing': ('packingFraction', 'packingFractionCentral', 'solidFraction', 'solidFractionCentral', 'coordinationNumber', 'coordinationNumberCentral',
-                    'orderParameter'),
+        'packing':
+                (
+                        'packingFraction', 'packingFractionCentral', 'solidFraction', 'solidFractionCentral', 'coordinationNumber', 'coordinationNumberCentral',
+                        'orderParameter'
+                ),
         'drum': ('angleOfRepose', 'torque'),
         'hopper': ('dischargeRate', 'beverlooRate', 'rateRatio', 'bulkDensity'),
 }
@@ -234,13 +262,16 @@ def studyRows(runs):
 		groups.setdefault(key, []).append(run)
 	rows = []
 	for (scenarioName, aspect, model), group in sorted(groups.items(), key=lambda item: (item[0][0], item[0][1], modelOrder(item[0][2]))):
-		cost = {'wallTime': [r['wallTime'] for r in group], 'wallPerSimulatedSecond': [r['wallTime'] / (r['steps'] * r['measured']['timeStep']) for r in group]}
+		cost = {
+		        'wallTime': [r['wallTime'] for r in group],
+		        'wallPerSimulatedSecond': [r['wallTime'] / (r['steps'] * r['measured']['timeStep']) for r in group]
+		}
 		for quantity in STUDY_QUANTITIES.get(scenarioName, ()) + tuple(cost):
 			name = SE_EQUIVALENT.get(quantity, quantity) if model == 'se' else quantity
 			values = cost[quantity] if quantity in cost else [r['measured'].get(name) for r in group]
 			mean, spread, count = _meanAndSpread(values)
 			rows.append(dict(scenario=scenarioName, aspect=aspect, model=model, quantity=quantity, mean=mean, sd=spread, seeds=count))
-	reference = {(r['scenario'], r['aspect'], r['quantity']): r for r in rows if r['model'] in ('se', )}
+	reference = {(r['scenario'], r['aspect'], r['quantity']): r for r in rows if r['model'] in ('se',)}
 	for row in rows:
 		se = reference.get((row['scenario'], row['aspect'], row['quantity']))
 		usable = se is not None and row['model'] != 'se' and row['mean'] is not None and se['mean'] is not None
@@ -262,8 +293,10 @@ def writeStudy(folder, rows):
 		writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
 		writer.writeheader()
 		writer.writerows(rows)
-	lines = ['# Study: models against aspect ratio', '',
-	         'Cells: mean ± seed-to-seed standard deviation (number of seeds) [deviation from se in units of the pooled seed scatter of the two models].', '']
+	lines = [
+	        '# Study: models against aspect ratio', '',
+	        'Cells: mean ± seed-to-seed standard deviation (number of seeds) [deviation from se in units of the pooled seed scatter of the two models].', ''
+	]
 	for scenarioName in sorted({r['scenario'] for r in rows}):
 		scenarioRows = [r for r in rows if r['scenario'] == scenarioName]
 		models = sorted({r['model'] for r in scenarioRows}, key=modelOrder)
@@ -299,7 +332,9 @@ def plotStudy(folder, rows):
 			points = sorted((r['aspect'], r['mean'], r['sd'] or 0.0) for r in selected if r['model'] == model)
 			axis.errorbar([p[0] for p in points], [p[1] for p in points], yerr=[p[2] for p in points], marker='o', capsize=3, label=model)
 		if scenarioName == 'hopper' and quantity == 'dischargeRate':
-			beverloo = sorted((r['aspect'], r['mean']) for r in rows if r['scenario'] == 'hopper' and r['quantity'] == 'beverlooRate' and r['model'] == 'se')
+			beverloo = sorted(
+			        (r['aspect'], r['mean']) for r in rows if r['scenario'] == 'hopper' and r['quantity'] == 'beverlooRate' and r['model'] == 'se'
+			)
 			axis.plot([p[0] for p in beverloo], [p[1] for p in beverloo], 'k--', label="Beverloo (se bulk density)")
 		axis.set_xscale('log')
 		axis.set_xticks([0.5, 0.67, 1, 1.5, 2, 3], ['0.5', '0.67', '1', '1.5', '2', '3'])
@@ -340,7 +375,11 @@ def main(argv=None):
 	parser.add_argument('--quantities', nargs='+', help="measured quantities to compare (default: every scalar present in all runs)")
 	parser.add_argument('--reference', help="JSON file of reference values: {quantity: value} or {case label: {quantity: value}}")
 	parser.add_argument('--out', default='out/compare', help="output folder; default %(default)s")
-	parser.add_argument('--study', action='store_true', help="instead of the per-case tables: the study tables and plots against the aspect ratio (seeds as replicates)")
+	parser.add_argument(
+	        '--study',
+	        action='store_true',
+	        help="instead of the per-case tables: the study tables and plots against the aspect ratio (seeds as replicates)"
+	)
 	options = parser.parse_args(argv)
 	runs = loadRuns(options.folders)
 	references = {}

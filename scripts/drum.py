@@ -85,7 +85,14 @@ EXTRA_OPTIONS = [
         ('--solid-fraction', dict(type=fraction, default=0.6, help="assumed solid fraction of the bed, sets N from --fill; default %(default)s")),
         ('--revolutions', dict(type=scenario.positiveFloat, default=1.0, help="revolutions measured after the steady state; default %(default)s")),
         ('--max-startup', dict(type=scenario.positiveFloat, default=2.0, help="revolutions allowed to reach the steady state; default %(default)s")),
-        ('--steady-tolerance', dict(type=scenario.positiveFloat, default=1.5, help="steady when consecutive quarter-revolution mean angles differ less [deg]; default %(default)s")),
+        (
+                '--steady-tolerance',
+                dict(
+                        type=scenario.positiveFloat,
+                        default=1.5,
+                        help="steady when consecutive quarter-revolution mean angles differ less [deg]; default %(default)s"
+                )
+        ),
         ('--samples-per-rev', dict(type=scenario.positiveInt, default=60, help="samples of angle and torque per revolution; default %(default)s")),
         ('--fit-fraction', dict(type=fraction, default=0.6, help="central share of the surface used by the line fit; default %(default)s")),
         ('--ke-threshold', dict(type=scenario.positiveFloat, default=1e-3, help="settled before rotation when Ek / (M g d) is below; default %(default)s")),
@@ -106,7 +113,9 @@ def parseAndValidate():
 	if options.drumLength <= 1.1 * length:
 		problems.append("the drum length %.4g m does not exceed the particle length %.4g m by 10 %%" % (options.drumLength, length))
 	if options.particles < MIN_PARTICLES:
-		problems.append("--fill %g gives only %d particles (at least %d are needed for a free surface)" % (options.fill, options.particles, MIN_PARTICLES))
+		problems.append(
+		        "--fill %g gives only %d particles (at least %d are needed for a free surface)" % (options.fill, options.particles, MIN_PARTICLES)
+		)
 	if froude >= 1:
 		problems.append("Froude number omega^2 R / g = %.3g >= 1: the bed centrifuges and has no free surface; lower --rpm" % froude)
 	if problems:
@@ -129,8 +138,16 @@ def buildDrum(options, material):
 	"""Append the closed facet cylinder and return (facet ids, inscribed radius of the mantle [m])."""
 	radius = options.drumDiameter / 2
 	sides = max(24, int(math.ceil(math.pi * options.drumDiameter / options.diameter)))
-	facets = geom.facetCylinder((0, 0, 0), radius, options.drumLength, orientation=Quaternion((1, 0, 0), math.pi / 2), segmentsNumber=sides,
-	                            wallMask=7, material=material, color=(0.6, 0.6, 0.6))
+	facets = geom.facetCylinder(
+	        (0, 0, 0),
+	        radius,
+	        options.drumLength,
+	        orientation=Quaternion((1, 0, 0), math.pi / 2),
+	        segmentsNumber=sides,
+	        wallMask=7,
+	        material=material,
+	        color=(0.6, 0.6, 0.6)
+	)
 	return O.bodies.append(facets), radius * math.cos(math.pi / sides)
 
 
@@ -245,8 +262,16 @@ def sample(options, ids, facets, writer, run):
 	weightTorque = -masses.sum() * GRAVITY * centroid[0]
 	tilt = centroidAngle(centroid)
 	revolutions = (O.time - run['spinStart']) / run['period']
-	writer.series('drum', t=O.time, revolutions=revolutions, angle=angle, centroidAngle=tilt, torque=torque, torqueFromWeight=weightTorque,
-	              measuring=float(run['measureStart'] is not None))
+	writer.series(
+	        'drum',
+	        t=O.time,
+	        revolutions=revolutions,
+	        angle=angle,
+	        centroidAngle=tilt,
+	        torque=torque,
+	        torqueFromWeight=weightTorque,
+	        measuring=float(run['measureStart'] is not None)
+	)
 	return angle, torque, weightTorque, tilt
 
 
@@ -265,15 +290,20 @@ def rotate(options, ids, facets, writer):
 	}
 	run['steady'] = spinUp(options, ids, facets, writer, run)
 	run['measureStart'] = O.time
-	writer.progress(fractionDone(options, run), ids, "steady: %s after %.3f s of rotation; measuring %g revolutions" % (run['steady'], O.time - run['spinStart'],
-	                                                                                                                  options.revolutions))
+	writer.progress(
+	        fractionDone(options, run), ids,
+	        "steady: %s after %.3f s of rotation; measuring %g revolutions" % (run['steady'], O.time - run['spinStart'], options.revolutions)
+	)
 	samples = []
 	while O.time - run['measureStart'] < options.revolutions * period:
 		O.run(run['stepsPerSample'], True)
 		samples.append(sample(options, ids, facets, writer, run))
 		writer.maybeSnapshot(ids)
 		if len(samples) % run['window'] == 0:
-			writer.progress(fractionDone(options, run), ids, "measuring: angle %.1f deg, torque %.3g N m" % (np.nanmean(np.array(samples)[:, 0]), np.mean(np.array(samples)[:, 1])))
+			writer.progress(
+			        fractionDone(options, run), ids,
+			        "measuring: angle %.1f deg, torque %.3g N m" % (np.nanmean(np.array(samples)[:, 0]), np.mean(np.array(samples)[:, 1]))
+			)
 	return summarize(np.array(samples), run, options, ids)
 
 
@@ -287,8 +317,10 @@ def spinUp(options, ids, facets, writer, run):
 		angles.append(sample(options, ids, facets, writer, run)[0])
 		writer.maybeSnapshot(ids)
 		if len(angles) % run['window'] == 0:
-			writer.progress(fractionDone(options, run), ids, "start-up: %.2f rev, angle %.1f deg (ETA: the start-up limit at most)" %
-			                ((O.time - run['spinStart']) / run['period'], np.nanmean(angles[-run['window']:])))
+			writer.progress(
+			        fractionDone(options, run), ids, "start-up: %.2f rev, angle %.1f deg (ETA: the start-up limit at most)" %
+			        ((O.time - run['spinStart']) / run['period'], np.nanmean(angles[-run['window']:]))
+			)
 	return True
 
 
@@ -339,8 +371,11 @@ def main():
 	facets, inner = buildDrum(options, material)
 	O.engines = engines(gravity=(0, 0, -GRAVITY), restitution=options.restitution)
 	writer = scenario.ResultWriter(options.out, options, vtkEvery=options.vtkEvery)
-	print("drum: %d %s particles, half-lengths %s m, drum %.4g x %.4g m, %g rpm" % (options.particles, options.model, options.halfLengths, options.drumDiameter,
-	                                                                           options.drumLength, options.rpm), flush=True)
+	print(
+	        "drum: %d %s particles, half-lengths %s m, drum %.4g x %.4g m, %g rpm" %
+	        (options.particles, options.model, options.halfLengths, options.drumDiameter, options.drumLength, options.rpm),
+	        flush=True
+	)
 	ids = fillDrum(options, material, inner, rng, writer)
 	print("drum: dt = %.3g s" % O.dt, flush=True)
 	settleTime = settle(options, ids, writer)

@@ -13,8 +13,8 @@ Protocol
    (the plane z = 0) has a square orifice of side ``orifice`` D0 [m] at its centre, closed by a gate (two facets
    covering it). Gravity g = 9.81 m/s^2 along -z. Walls, bottom and gate are made of the particles' material.
 2. Fill: ``particles`` particles at random non-overlapping positions and uniformly random orientations
-   (scenario.randomPlacement) in the box above the bottom, at a 20 % volume fraction (the walls are as high as this
-   region). They fall and settle on the gate until the fall time sqrt(2 h / g) of the region has passed and the
+   (scenario.randomPlacement) in the box above the bottom, at a 20 % volume fraction, the box raised by 25 % steps
+   until they all fit (scenario.randomPlacementInColumn; the walls are as high as this region). They fall and settle on the gate until the fall time sqrt(2 h / g) of the region has passed and the
    kinetic energy Ek < ``keThreshold`` M g d (M the total mass, d the volume-equivalent diameter), or for at most
    ``maxSettle`` seconds.
 3. Bulk density rho_b of the settled fill: the mass of the particles centred below the mass-median centre height
@@ -86,9 +86,14 @@ def parseAndValidate():
 	if options.orifice <= length:
 		problems.append("the orifice %.4g m is not wider than the particles' length %.4g m" % (options.orifice, length))
 	if options.orifice <= options.beverlooK * options.diameter:
-		problems.append("the orifice %.4g m is not wider than k d = %.4g m (Beverloo's law is void)" % (options.orifice, options.beverlooK * options.diameter))
+		problems.append(
+		        "the orifice %.4g m is not wider than k d = %.4g m (Beverloo's law is void)" % (options.orifice, options.beverlooK * options.diameter)
+		)
 	if options.hopperWidth < options.orifice + 2 * length:
-		problems.append("the hopper width %.4g m leaves no bottom ledge of one particle length around the %.4g m orifice" % (options.hopperWidth, options.orifice))
+		problems.append(
+		        "the hopper width %.4g m leaves no bottom ledge of one particle length around the %.4g m orifice" %
+		        (options.hopperWidth, options.orifice)
+		)
 	if options.particles < MIN_PARTICLES:
 		problems.append("%d particles are too few (at least %d)" % (options.particles, MIN_PARTICLES))
 	if options.removalDepth * options.diameter <= length:
@@ -108,8 +113,10 @@ def buildHopper(options, material, height):
 	"""Append walls (height [m]), bottom and gate; return the gate's facet ids."""
 	half, hole = options.hopperWidth / 2, options.orifice / 2
 	walls = geom.facetBox((0, 0, height / 2), (half, half, height / 2), wallMask=15, material=material, color=(0.6, 0.6, 0.6), wire=True)
-	bottom = (rectangle(-half, -hole, -half, half, material) + rectangle(hole, half, -half, half, material) + rectangle(-hole, hole, -half, -hole, material) +
-	          rectangle(-hole, hole, hole, half, material))
+	bottom = (
+	        rectangle(-half, -hole, -half, half, material) + rectangle(hole, half, -half, half, material) + rectangle(-hole, hole, -half, -hole, material) +
+	        rectangle(-hole, hole, hole, half, material)
+	)
 	O.bodies.append(walls + bottom)
 	return O.bodies.append(rectangle(-hole, hole, -hole, hole, material))
 
@@ -119,8 +126,9 @@ def fill(options, material, rng):
 	half = options.hopperWidth / 2
 	height = options.particles * scenario.particleVolume(options) / (GENERATION_FILL * options.hopperWidth**2)
 	shapeIndices = (options.shapeIndex, options.shapeIndex) if options.model == 'se' else (2.0, 2.0)
-	centres, orientations = scenario.randomPlacement(options.particles, options.halfLengths, shapeIndices, (-half, -half, 0), (half, half, height), rng,
-	                                                 gap=0.01 * options.diameter)
+	centres, orientations, height = scenario.randomPlacementInColumn(
+	        options.particles, options.halfLengths, shapeIndices, (-half, -half, 0), (half, half, height), rng, gap=0.01 * options.diameter
+	)
 	return [scenario.addParticle(options.model, c, q, options, material) for c, q in zip(centres, orientations)], height
 
 
@@ -210,8 +218,10 @@ def discharge(options, ids, gate, height, writer):
 			        'gateTime': gateTime,
 			}
 		if len(times) % 10 == 0:
-			writer.progress(discharged / (discharged + retained), alive, "discharge: %.3f kg out, %d particles in the hopper (ETA: if all leave)" %
-			                (discharged, len(inside)))
+			writer.progress(
+			        discharged / (discharged + retained), alive,
+			        "discharge: %.3f kg out, %d particles in the hopper (ETA: if all leave)" % (discharged, len(inside))
+			)
 
 
 def dischargeRates(times, masses):
@@ -238,23 +248,38 @@ def main():
 	O.engines = engines(gravity=(0, 0, -GRAVITY), restitution=options.restitution)
 	O.dt = criticalTimeStep()
 	writer = scenario.ResultWriter(options.out, options, vtkEvery=options.vtkEvery)
-	print("hopper: %d %s particles, half-lengths %s m, hopper %.4g m wide, orifice %.4g m, dt = %.3g s" %
-	      (len(ids), options.model, options.halfLengths, options.hopperWidth, options.orifice, O.dt), flush=True)
+	print(
+	        "hopper: %d %s particles, half-lengths %s m, hopper %.4g m wide, orifice %.4g m, dt = %.3g s" %
+	        (len(ids), options.model, options.halfLengths, options.hopperWidth, options.orifice, O.dt),
+	        flush=True
+	)
 	settled, settleTime = settle(options, ids, height, writer)
 	density = bulkDensity(ids, options.hopperWidth)
 	initialMass = sum(O.bodies[i].state.mass for i in ids)
 	times, masses, state = discharge(options, ids, gate, wallTop, writer)
 	rate, halves = dischargeRates(times, masses)
 	predicted = beverlooRate(options, density)
-	measured = dict(state, dischargeRate=rate, rateHalves=halves, beverlooRate=predicted, rateRatio=rate / predicted, bulkDensity=density,
-	                initialMass=initialMass, massBalance=(state['dischargedMass'] + state['retainedMass']) / initialMass - 1, settled=settled,
-	                settleTime=settleTime, timeStep=O.dt)
+	measured = dict(
+	        state,
+	        dischargeRate=rate,
+	        rateHalves=halves,
+	        beverlooRate=predicted,
+	        rateRatio=rate / predicted,
+	        bulkDensity=density,
+	        initialMass=initialMass,
+	        massBalance=(state['dischargedMass'] + state['retainedMass']) / initialMass - 1,
+	        settled=settled,
+	        settleTime=settleTime,
+	        timeStep=O.dt
+	)
 	if options.vtkEvery:
 		writer.snapshot([i for i in ids if O.bodies[i] is not None])
 	result = writer.finish(measured, ids)
 	print("hopper result (%s): %d steps, wall time %.1f s (%.3g ms/step)" % (options.out, result['steps'], result['wallTime'], 1e3 * result['timePerStep']))
-	for key in ('dischargeRate', 'beverlooRate', 'rateRatio', 'rateHalves', 'bulkDensity', 'initialMass', 'dischargedMass', 'retainedMass', 'massBalance',
-	            'endReason', 'clogged', 'escaped'):
+	for key in (
+	        'dischargeRate', 'beverlooRate', 'rateRatio', 'rateHalves', 'bulkDensity', 'initialMass', 'dischargedMass', 'retainedMass', 'massBalance',
+	        'endReason', 'clogged', 'escaped'
+	):
 		print("  %-15s %s" % (key, scenario.formatMeasured(result, key)))
 
 

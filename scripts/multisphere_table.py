@@ -21,9 +21,13 @@ def main():
 		for n in SPHERE_COUNTS:
 			error = multisphereShapeError((1.0, 1.0, alpha), n)
 			extents = error['halfExtents']
-			print('| %.2f | %d | %+.2f %% | %.4f | %.4f | %.4f | %.3f |' % (alpha, n, 100 * error['volumeError'], error['hausdorff'], error['ellipsoidToClump'],
-			                                                           error['clumpToEllipsoid'], extents[2] / extents[0]),
-			      flush=True)
+			print(
+			        '| %.2f | %d | %+.2f %% | %.4f | %.4f | %.4f | %.3f |' % (
+			                alpha, n, 100 * error['volumeError'], error['hausdorff'], error['ellipsoidToClump'], error['clumpToEllipsoid'],
+			                extents[2] / extents[0]
+			        ),
+			        flush=True
+			)
 	print('\nc: smallest half-length; volume error precision about %.0e (quadrature of the ellipsoid itself).' % error['volumePrecision'])
 
 

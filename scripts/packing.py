@@ -13,7 +13,8 @@ Protocol
    (floor z = 0, sides x = 0, W and y = 0, W; infinite planes, so no particle can leave through an edge).
 2. Generation: ``particles`` particles at random non-overlapping positions and uniformly random orientations
    (scenario.randomPlacement) in the region above the floor of height N V / (0.2 W^2) (a loose 20 % fill) plus
-   one particle's bounding-box diagonal.
+   one particle's bounding-box diagonal, raised by 25 % steps until they all fit (scenario.randomPlacementInColumn:
+   long rods, aspect 3, do not fit at 20 %).
 3. Pouring and settling under gravity g = 9.81 m/s^2 with Hertz-Mindlin contacts (restitution sets the viscous
    damping) and no numerical damping unless ``--damping``. Every ``checkEvery`` steps the time series is written
    (kinetic energy ratio, unbalanced force, coordination number). The bed is *settled* once the fall time
@@ -54,7 +55,6 @@ GENERATION_FILL = 0.2
 """Particle volume fraction of the generation region [-]."""
 
 
-
 def _damping(text):
 	"""argparse type: NewtonIntegrator's numerical damping, a float in [0, 1)."""
 	value = float(text)
@@ -81,16 +81,20 @@ def buildScene(options):
 	rng = scenario.seedGenerators(options.seed)
 	material = scenario.createMaterial(options)
 	width = options.width * options.diameter
-	O.bodies.append([
-	        utils.wall((0, 0, 0), axis=2, sense=1, material=material),
-	        utils.wall((0, 0, 0), axis=0, sense=1, material=material),
-	        utils.wall((width, 0, 0), axis=0, sense=-1, material=material),
-	        utils.wall((0, 0, 0), axis=1, sense=1, material=material),
-	        utils.wall((0, width, 0), axis=1, sense=-1, material=material),
-	])
+	O.bodies.append(
+	        [
+	                utils.wall((0, 0, 0), axis=2, sense=1, material=material),
+	                utils.wall((0, 0, 0), axis=0, sense=1, material=material),
+	                utils.wall((width, 0, 0), axis=0, sense=-1, material=material),
+	                utils.wall((0, 0, 0), axis=1, sense=1, material=material),
+	                utils.wall((0, width, 0), axis=1, sense=-1, material=material),
+	        ]
+	)
 	gap = 0.01 * options.diameter
 	height = options.particles * scenario.particleVolume(options) / (GENERATION_FILL * width * width) + 2 * (np.linalg.norm(options.halfLengths) + gap)
-	centres, orientations = scenario.randomPlacement(options.particles, options.halfLengths, (options.shapeIndex, options.shapeIndex), (0, 0, 0), (width, width, height), rng, gap)
+	centres, orientations, height = scenario.randomPlacementInColumn(
+	        options.particles, options.halfLengths, (options.shapeIndex, options.shapeIndex), (0, 0, 0), (width, width, height), rng, gap
+	)
 	ids = [scenario.addParticle(options.model, centre, orientation, options, material) for centre, orientation in zip(centres, orientations)]
 	O.engines = engines(gravity=(0, 0, -GRAVITY), damping=options.damping, restitution=options.restitution)
 	O.dt = criticalTimeStep()
@@ -166,8 +170,10 @@ def measure(options, ids, width):
 	height = bedHeight(centres, tops, width, options.diameter)
 	layer = options.wallLayer * options.diameter
 	lower, upper = np.array([layer, layer, layer]), np.array([width - layer, width - layer, height - layer])
-	emptyRegion = scenario.Undefined("the central region is empty: bed height %.4g m, container width %.4g m, wall layer %.4g m; use more particles or a "
-	                                 "thinner --wall-layer" % (height, width, layer)) if np.any(upper <= lower) else None
+	emptyRegion = scenario.Undefined(
+	        "the central region is empty: bed height %.4g m, container width %.4g m, wall layer %.4g m; use more particles or a "
+	        "thinner --wall-layer" % (height, width, layer)
+	) if np.any(upper <= lower) else None
 	spacing = options.sampleSpacing * options.diameter
 	central = [i for i, c in zip(ids, centres) if np.all(c >= lower) and np.all(c <= upper)]
 	pairs = scenario.contactPairs(ids)
@@ -178,8 +184,11 @@ def measure(options, ids, width):
 	        'packingFraction': len(ids) * scenario.particleVolume(options) / (width * width * height),
 	        'packingFractionCentral': emptyRegion or sampledFraction(ids, lower, upper, spacing, solid=False),
 	        'coordinationNumber': scenario.coordinationNumber(ids),
-	        'coordinationNumberCentral': (sum((a in centralSet) + (b in centralSet) for a, b in pairs) / len(central) if central else
-	                                      scenario.Undefined("no particle is centred in the central region")),
+	        'coordinationNumberCentral':
+	                (
+	                        sum((a in centralSet) + (b in centralSet) for a, b in pairs) /
+	                        len(central) if central else scenario.Undefined("no particle is centred in the central region")
+	                ),
 	        'centralParticles': len(central),
 	        'escaped': int(np.sum(np.any(centres[:, :2] < 0, axis=1) | np.any(centres[:, :2] > width, axis=1) | (centres[:, 2] < 0))),
 	        'timeStep': O.dt,
@@ -198,7 +207,10 @@ def main():
 	options = scenario.parseOptions(__doc__.splitlines()[0], EXTRA_OPTIONS, defaults={'out': 'out/packing', 'particles': 400})
 	ids, width, generationTop = buildScene(options)
 	writer = scenario.ResultWriter(options.out, options, vtkEvery=options.vtkEvery)
-	print("packing: %d %s particles, half-lengths %s m, container %.4g m wide, dt = %.3g s" % (len(ids), options.model, options.halfLengths, width, O.dt), flush=True)
+	print(
+	        "packing: %d %s particles, half-lengths %s m, container %.4g m wide, dt = %.3g s" % (len(ids), options.model, options.halfLengths, width, O.dt),
+	        flush=True
+	)
 	writer.maybeSnapshot(ids)
 	settled, keRatio, unbalanced = settle(options, ids, writer, generationTop)
 	measured = measure(options, ids, width)
@@ -206,9 +218,14 @@ def main():
 	if options.vtkEvery:
 		writer.snapshot(ids)
 	result = writer.finish(measured, ids)
-	print("packing result (%s): settled %s at t = %.3f s after %d steps, wall time %.1f s (%.3g ms/step)" %
-	      (options.out, settled, O.time, result['steps'], result['wallTime'], 1e3 * result['timePerStep']))
-	for key in ('packingFraction', 'packingFractionCentral', 'solidFraction', 'solidFractionCentral', 'coordinationNumber', 'coordinationNumberCentral', 'orderParameter', 'nematicOrder', 'escaped'):
+	print(
+	        "packing result (%s): settled %s at t = %.3f s after %d steps, wall time %.1f s (%.3g ms/step)" %
+	        (options.out, settled, O.time, result['steps'], result['wallTime'], 1e3 * result['timePerStep'])
+	)
+	for key in (
+	        'packingFraction', 'packingFractionCentral', 'solidFraction', 'solidFractionCentral', 'coordinationNumber', 'coordinationNumberCentral',
+	        'orderParameter', 'nematicOrder', 'escaped'
+	):
 		if key in measured:
 			print("  %-24s %s" % (key, scenario.formatMeasured(result, key)))
 

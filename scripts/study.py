@@ -39,19 +39,83 @@ RELATIVE_COST = {'se': 1.0, 'ms1': 0.25, 'ms3': 0.5, 'ms5': 1.4, 'ms9': 5.3, 'ms
 """Cost per simulated second relative to the super-ellipsoid, measured on a flowing bed (README, Performance)."""
 
 PRESETS = {
-        'quick': {
-                'packing': {'options': {'particles': 400}, 'seconds': 40, 'models': {'se': SEEDS, 'ms3': SEEDS, 'ms5': SEEDS, 'ms9': SEEDS}},
-                'hopper': {'options': {'particles': 600}, 'seconds': 100, 'models': {'se': SEEDS, 'ms3': SEEDS, 'ms5': SEEDS, 'ms9': (1, )}},
-                'drum': {'options': {}, 'seconds': 160, 'models': {'se': SEEDS, 'ms3': SEEDS, 'ms5': SEEDS, 'ms9': (1, )}},
-        },
+        'quick':
+                {
+                        'packing': {
+                                'options': {
+                                        'particles': 400
+                                },
+                                'seconds': 40,
+                                'models': {
+                                        'se': SEEDS,
+                                        'ms3': SEEDS,
+                                        'ms5': SEEDS,
+                                        'ms9': SEEDS
+                                }
+                        },
+                        'hopper': {
+                                'options': {
+                                        'particles': 600
+                                },
+                                'seconds': 100,
+                                'models': {
+                                        'se': SEEDS,
+                                        'ms3': SEEDS,
+                                        'ms5': SEEDS,
+                                        'ms9': (1,)
+                                }
+                        },
+                        'drum': {
+                                'options': {},
+                                'seconds': 160,
+                                'models': {
+                                        'se': SEEDS,
+                                        'ms3': SEEDS,
+                                        'ms5': SEEDS,
+                                        'ms9': (1,)
+                                }
+                        },
+                },
         'smoke': {
-                'packing': {'options': {'particles': 30, 'width': 4.0, 'maxTime': 0.05}, 'seconds': 3, 'models': {'se': SEEDS, 'ms3': SEEDS}},
+                'packing': {
+                        'options': {
+                                'particles': 30,
+                                'width': 4.0,
+                                'maxTime': 0.05
+                        },
+                        'seconds': 3,
+                        'models': {
+                                'se': SEEDS,
+                                'ms3': SEEDS
+                        }
+                },
         },
-        'full': {
-                'packing': {'options': {'particles': 2000, 'width': 12.0}, 'seconds': 500, 'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}},
-                'hopper': {'options': {'particles': 1200}, 'seconds': 200, 'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}},
-                'drum': {'options': {'revolutions': 2.0}, 'seconds': 300, 'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}},
-        },
+        'full':
+                {
+                        'packing':
+                                {
+                                        'options': {
+                                                'particles': 2000,
+                                                'width': 12.0
+                                        },
+                                        'seconds': 500,
+                                        'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}
+                                },
+                        'hopper': {
+                                'options': {
+                                        'particles': 1200
+                                },
+                                'seconds': 200,
+                                'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}
+                        },
+                        'drum': {
+                                'options': {
+                                        'revolutions': 2.0
+                                },
+                                'seconds': 300,
+                                'models': {m: SEEDS for m in ('se', 'ms3', 'ms5', 'ms9', 'ms17')}
+                        },
+                },
 }
 """Per test: fixed script options (yade-batch columns), the se run's rough wall time [s] and {model: seeds}."""
 
@@ -68,8 +132,12 @@ def jobs(test, preset, onlyModels=None, aspects=ASPECTS, onlySeeds=None):
 				continue
 			for seed in (s for s in seeds if not onlySeeds or s in onlySeeds):
 				name = 'ar%g-%s-s%d' % (aspect, model, seed)
-				columns = {'model': 'ms' if model.startswith('ms') else 'se', 'spheres': int(model[2:]) if model.startswith('ms') else 1, 'aspect': aspect,
-				           'seed': seed}
+				columns = {
+				        'model': 'ms' if model.startswith('ms') else 'se',
+				        'spheres': int(model[2:]) if model.startswith('ms') else 1,
+				        'aspect': aspect,
+				        'seed': seed
+				}
 				columns.update(setup['options'])
 				result.append({'description': name, 'columns': columns, 'cost': setup['seconds'] * RELATIVE_COST[model]})
 	return sorted(result, key=lambda job: -job['cost'])
@@ -104,10 +172,17 @@ def runBatch(out, test, todo, options):
 	os.makedirs(os.path.join(out, test), exist_ok=True)
 	table = os.path.join(out, test, 'pending.table')
 	writeTable(table, out, test, todo)
-	command = [options.batch, '-j', str(options.jobs), '--executable', options.executable, '--log', os.path.join(out, test, '@.log'), '--plot-update', '0', table,
-	           os.path.join(HERE, test + '.py')]
-	print('study: %s: %d jobs, about %.0f min at -j%d: %s' % (test, len(todo), sum(j['cost'] for j in todo) / 60.0 / options.jobs, options.jobs, ' '.join(command)),
-	      flush=True)
+	command = [
+	        options.batch, '-j',
+	        str(options.jobs), '--executable', options.executable, '--log',
+	        os.path.join(out, test, '@.log'), '--plot-update', '0', table,
+	        os.path.join(HERE, test + '.py')
+	]
+	print(
+	        'study: %s: %d jobs, about %.0f min at -j%d: %s' %
+	        (test, len(todo), sum(j['cost'] for j in todo) / 60.0 / options.jobs, options.jobs, ' '.join(command)),
+	        flush=True
+	)
 	if options.dryRun:
 		return 0
 	return subprocess.call(command)
@@ -118,7 +193,12 @@ def compare(out, test):
 	if not any(os.path.isfile(os.path.join(out, test, d, 'result.json')) for d in os.listdir(os.path.join(out, test))):
 		print('study: %s: no finished job to compare' % test)
 		return 0
-	return subprocess.call([sys.executable, os.path.join(HERE, 'compare.py'), os.path.join(out, test), '--study', '--out', os.path.join(out, test, 'compare')])
+	return subprocess.call(
+	        [sys.executable,
+	         os.path.join(HERE, 'compare.py'),
+	         os.path.join(out, test), '--study', '--out',
+	         os.path.join(out, test, 'compare')]
+	)
 
 
 def parseOptions(argv):

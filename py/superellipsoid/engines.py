@@ -3,16 +3,27 @@ import math
 
 from yade import O
 from yade.minieigenHP import Vector3
-from yade.wrapper import (Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ContactBookkeeper, ForceResetter,
-                          Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_SuperellipsoidGeom,
-                          Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
-                          Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom,
-                          InteractionLoop, Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, NewtonIntegrator,
-                          Sphere, Superellipsoid, SuperellipsoidCollider)
+from yade.wrapper import (
+        Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ContactBookkeeper, ForceResetter,
+        Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_SuperellipsoidGeom,
+        Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
+        Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom, InteractionLoop,
+        Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, NewtonIntegrator, Sphere, Superellipsoid,
+        SuperellipsoidCollider
+)
 
 
-def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction=0.0, linear=False, normalStiffness=0.0, relativeTolerance=None,
-            maxIterations=None, verletDist=-0.5):
+def engines(
+        gravity=(0, 0, -9.81),
+        damping=0.0,
+        restitution=0.5,
+        rollingFriction=0.0,
+        linear=False,
+        normalStiffness=0.0,
+        relativeTolerance=None,
+        maxIterations=None,
+        verletDist=-0.5
+):
 	"""The full engine list for super-ellipsoids, spheres and multi-sphere clumps against walls, facets and boxes.
 
 	:param gravity: gravitational acceleration [m/s^2].
@@ -36,7 +47,9 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	The collider is a :yref:`SuperellipsoidCollider`: YADE's InsertionSortCollider reruns only when bodies translate,
 	while a rotating elongated particle changes its box in place; this one also reruns after rotations.
 	"""
-	physics = Ip2_FrictMat_FrictMat_SuperellipsoidPhys(restitution=float(restitution), rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness)
+	physics = Ip2_FrictMat_FrictMat_SuperellipsoidPhys(
+	        restitution=float(restitution), rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness
+	)
 	if not (math.isfinite(float(damping)) and 0 <= float(damping) < 1):
 		raise ValueError("damping must be in [0, 1), got %r" % (damping,))
 	if not (math.isfinite(float(rollingFriction)) and float(rollingFriction) >= 0):
@@ -48,7 +61,10 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	ig2Settings = {name: value for name, value in (('relativeTolerance', relativeTolerance), ('maxIterations', maxIterations)) if value is not None}
 	return [
 	        ForceResetter(),
-	        SuperellipsoidCollider([Bo1_Superellipsoid_Aabb(), Bo1_Sphere_Aabb(), Bo1_Facet_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=verletDist),
+	        SuperellipsoidCollider(
+	                [Bo1_Superellipsoid_Aabb(), Bo1_Sphere_Aabb(),
+	                 Bo1_Facet_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=verletDist
+	        ),
 	        InteractionLoop(
 	                [
 	                        Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom(label='superellipsoidIg2', **ig2Settings),
@@ -60,10 +76,9 @@ def engines(gravity=(0, 0, -9.81), damping=0.0, restitution=0.5, rollingFriction
 	                        Ig2_Wall_Sphere_SuperellipsoidGeom(),
 	                        Ig2_Facet_Sphere_SuperellipsoidGeom(),
 	                        Ig2_Box_Sphere_SuperellipsoidGeom(),
-	                ],
-	                [physics],
-	                [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
-	                label='superellipsoidLoop'),
+	                ], [physics], [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
+	                label='superellipsoidLoop'
+	        ),
 	        ContactBookkeeper(),
 	        NewtonIntegrator(gravity=gravity, damping=damping),
 	]
@@ -119,7 +134,9 @@ def _contactDuration(carrier, surfaces, velocity, law):
 		durations = []
 		for s in surfaces:
 			radius, flatWidths = _flatSurface(s.shape)
-			durations.append(hertzContactTime(mass, 0.5 * radius if radius else None, s.mat.young / (2 * (1 - s.mat.poisson**2)), velocity, flatWidths))
+			durations.append(
+			        hertzContactTime(mass, 0.5 * radius if radius else None, s.mat.young / (2 * (1 - s.mat.poisson**2)), velocity, flatWidths)
+			)
 		duration = min(durations)
 		exponent = -0.4
 	parallel = _membersOnAPlane(carrier, 3 * 0.34 * velocity * duration) if carrier.isClump else 1  # within 3 peak overlaps (0.34 v t_c)

@@ -8,7 +8,6 @@ from yade import O, utils
 from yade.wrapper import Superellipsoid
 
 
-
 def particleFrame(body):
 	"""(R, h, (s1, s2)) of a particle body: the 3x3 local-to-global rotation, the half-lengths [m] along its local axes
 	and its shape indices (F = (|x/a|^s2 + |y/b|^s2)^(s1/s2) + |z/c|^s1 - 1, as :yref:`Superellipsoid`).

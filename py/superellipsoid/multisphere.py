@@ -104,7 +104,6 @@ by aligning the frame with the ellipsoid's axes, largest off-diagonal term of th
 the frame (relative to the largest moment). YADE's frame itself is only accurate to about 1e-16 (d/L)^2 rad for a
 clump of size L at a distance d from the origin (the inertia is summed about the origin, then shifted)."""
 
-
 THICKNESS_VOLUME_GRID = 150
 """Lines per side of the volume quadrature that sets the ring members' scale (relative error ~1e-4)."""
 
@@ -184,8 +183,10 @@ def multisphere(center, halfLengths, nSpheres, orientation=(1, 0, 0, 0), materia
 	state = Omega().bodies[clumpId].state
 	memberOffsets = np.array([list(member.state.pos - state.pos) for member in members])
 	try:
-		rotation, state.inertia = _clumpFrameAndInertia(np.array(shape.principalInertia(density)), _rotationMatrix(orientation),
-		                                                _rotationMatrix(state.ori), memberOffsets, FRAME_TOLERANCE * halfLengths.max())
+		rotation, state.inertia = _clumpFrameAndInertia(
+		        np.array(shape.principalInertia(density)), _rotationMatrix(orientation), _rotationMatrix(state.ori), memberOffsets,
+		        FRAME_TOLERANCE * halfLengths.max()
+		)
 	except RuntimeError:
 		Omega().bodies.erase(clumpId, True)
 		raise
@@ -392,7 +393,8 @@ def unionVolume(centres, radii, h, nGrid):
 	lineA, lineB, cellArea = lineGrid(halfExtents[acrossA], halfExtents[acrossB])
 	volume = cellArea * sum(
 	        _unionChordLength(centres[:, along], centres[:, acrossA], centres[:, acrossB], radii, lineA[i:i + 20000], lineB[i:i + 20000]).sum()
-	        for i in range(0, len(lineA), 20000))
+	        for i in range(0, len(lineA), 20000)
+	)
 	lineA, lineB, cellArea = lineGrid(h[acrossA], h[acrossB])
 	ellipsoidChords = 2.0 * h[along] * np.sqrt(np.maximum(0.0, 1.0 - (lineA / h[acrossA])**2 - (lineB / h[acrossB])**2))
 	return volume, abs(cellArea * ellipsoidChords.sum() / ellipsoidVolume(h) - 1.0)

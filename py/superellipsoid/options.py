@@ -5,11 +5,9 @@ import math
 import os
 import sys
 
-
 from yade import utils
 from yade.minieigenHP import Vector3
 from yade.wrapper import Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Superellipsoid
-
 
 
 def positiveFloat(text):

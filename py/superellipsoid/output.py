@@ -81,7 +81,11 @@ class ResultWriter:
 		folder = os.path.join(self.out, 'vtk')
 		os.makedirs(folder, exist_ok=True)
 		path = os.path.join(folder, 'particles_%08d.vtk' % O.iter)
-		meshes = [(i, _particleFields(O.bodies[i]), points, polygons) for i in ids for points, polygons in _surfaceMeshes(O.bodies[i], self.meshResolution)]
+		meshes = [
+		        (i, _particleFields(O.bodies[i]), points, polygons)
+		        for i in ids
+		        for points, polygons in _surfaceMeshes(O.bodies[i], self.meshResolution)
+		]
 		_writeVtk(path, meshes)
 		contacts = os.path.join(folder, 'contacts_%08d.vtk' % O.iter)
 		_writeContactsVtk(contacts, ids)
@@ -264,7 +268,12 @@ def _contactRecords(ids):
 			continue
 		point = interaction.geom.contactPoint
 		start = first.state.pos if first.id in wanted else point
-		records.append((start, second.state.pos, first.id, second.id, point, interaction.geom.normal, interaction.phys.normalForce, interaction.phys.shearForce))
+		records.append(
+		        (
+		                start, second.state.pos, first.id, second.id, point, interaction.geom.normal, interaction.phys.normalForce,
+		                interaction.phys.shearForce
+		        )
+		)
 	return records
 
 

@@ -34,7 +34,8 @@ def particleVolume(options, solid=False):
 def createMaterial(options):
 	"""Append the particles' FrictMat (density, young, poisson, friction angle atan(friction)) to O.materials; its id."""
 	return O.materials.append(
-	        FrictMat(density=options.density, young=options.young, poisson=options.poisson, frictionAngle=math.atan(options.friction), label='particles'))
+	        FrictMat(density=options.density, young=options.young, poisson=options.poisson, frictionAngle=math.atan(options.friction), label='particles')
+	)
 
 
 def addParticle(model, center, orientation, options, material):
@@ -90,14 +91,33 @@ def randomPlacement(count, half, shapeIndices, lower, upper, rng, gap=0.0, attem
 			offsets = centre - centres[:n]
 			distance = np.linalg.norm(offsets, axis=1)
 			directions = offsets / distance[:, None] if n else offsets
-			clearance = supportValues(rotations[:n], half, shapeIndices, directions) + supportValues(np.repeat(rotation[None], n, axis=0), half, shapeIndices, directions)
+			clearance = supportValues(rotations[:n], half, shapeIndices,
+			                          directions) + supportValues(np.repeat(rotation[None], n, axis=0), half, shapeIndices, directions)
 			if np.all(distance > clearance + gap):
 				centres[n], rotations[n] = centre, rotation
 				orientations.append(orientation)
 				break
 		else:
-			raise RuntimeError("randomPlacement: no room for particle %d of %d in the region %s - %s after %d attempts" % (n + 1, count, lower, upper, attempts))
+			raise RuntimeError(
+			        "randomPlacement: no room for particle %d of %d in the region %s - %s after %d attempts" %
+			        (n + 1, count, lower, upper, attempts)
+			)
 	return centres, orientations
+
+
+def randomPlacementInColumn(count, half, shapeIndices, lower, upper, rng, gap=0.0, growth=1.25, tries=10):
+	""":func:`randomPlacement` in the box [lower, upper], whose top is raised by the factor `growth` of its height
+	until all `count` particles fit: the non-overlap test is conservative, and elongated particles (aspect 3) jam
+	random sequential addition well below the scenarios' 20 % fill. Return (centres, orientations, top z [m])."""
+	lower, upper = np.asarray(lower, dtype=float), np.array(upper, dtype=float)
+	for attempt in range(tries):
+		try:
+			centres, orientations = randomPlacement(count, half, shapeIndices, lower, upper, rng, gap)
+			return centres, orientations, float(upper[2])
+		except RuntimeError:
+			if attempt == tries - 1:
+				raise
+			upper[2] = lower[2] + growth * (upper[2] - lower[2])
 
 
 def seedGenerators(seed):

@@ -10,7 +10,7 @@ The machinery has one module per concept; this module gathers their public names
 * :mod:`.options` -- :func:`parseOptions` (the common command-line options, or the row of a yade-batch table,
   validated by the C++ classes' own rules where they own them), :func:`halfLengthsFor` and the argparse types;
 * :mod:`.particles` -- :func:`particleVolume`, :func:`createMaterial`, :func:`addParticle`, :func:`randomOrientation`,
-  :func:`randomPlacement`, :func:`seedGenerators`;
+  :func:`randomPlacement`, :func:`randomPlacementInColumn`, :func:`seedGenerators`;
 * :mod:`.measures` -- :func:`particleFrame`, :func:`particleAxis`, :func:`insideParticle`, :func:`supportValues`,
   :func:`supportExtent`, :func:`centresAndMasses`, :func:`kineticEnergy`, :func:`unbalancedForce`,
   :func:`contactPairs`, :func:`coordinationNumber`, :func:`orderParameters`;
@@ -25,6 +25,6 @@ shapeIndex > 2; the ellipsoid's volume for ms, whose clump carries the ellipsoid
 """
 
 from .options import COMMON_OPTIONS, halfLengthsFor, nonNegativeFloat, nonNegativeInt, optionName, parseOptions, positiveFloat, positiveInt  # noqa: F401
-from .particles import addParticle, createMaterial, particleVolume, randomOrientation, randomPlacement, seedGenerators  # noqa: F401
+from .particles import addParticle, createMaterial, particleVolume, randomOrientation, randomPlacement, randomPlacementInColumn, seedGenerators  # noqa: F401
 from .measures import centresAndMasses, contactPairs, coordinationNumber, insideParticle, kineticEnergy, orderParameters, particleAxis, particleFrame, supportExtent, supportValues, unbalancedForce  # noqa: F401
 from .output import NOT_FINITE, ResultWriter, Undefined, formatMeasured  # noqa: F401

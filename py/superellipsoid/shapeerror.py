@@ -184,8 +184,10 @@ def _circlePoints(pairs, delta, omega):
 	along = (d * d + r1 * r1 - r2 * r2) / (2.0 * d)
 	circleRadiusSquared = r1 * r1 - along * along
 	circleRadius = np.sqrt(np.maximum(0.0, circleRadiusSquared))
-	points = (pairs['centreI'][:, None, :] + along[..., None] * pairs['axis'][:, None, :] +
-	          circleRadius[..., None] * (np.cos(omega)[..., None] * pairs['u'][:, None, :] + np.sin(omega)[..., None] * pairs['v'][:, None, :]))
+	points = (
+	        pairs['centreI'][:, None, :] + along[..., None] * pairs['axis'][:, None, :] + circleRadius[..., None] *
+	        (np.cos(omega)[..., None] * pairs['u'][:, None, :] + np.sin(omega)[..., None] * pairs['v'][:, None, :])
+	)
 	return points, circleRadiusSquared >= 0
 
 

@@ -39,8 +39,13 @@ def scenarioScript(name):
 def _startScenario(script, arguments, folder, name, environment):
 	"""Start `script` under yade (one thread) in `folder`, output to folder/name.log; return (process, log file)."""
 	log = open(os.path.join(folder, name + '.log'), 'w')
-	process = subprocess.Popen(['yade', '-n', '-x', script] + arguments, stdout=log, stderr=subprocess.STDOUT,
-	                           env=dict(os.environ, OMP_NUM_THREADS='1', **environment), cwd=folder)
+	process = subprocess.Popen(
+	        ['yade', '-n', '-x', script] + arguments,
+	        stdout=log,
+	        stderr=subprocess.STDOUT,
+	        env=dict(os.environ, OMP_NUM_THREADS='1', **environment),
+	        cwd=folder
+	)
 	return process, log
 
 
@@ -97,15 +102,23 @@ def withYadeSpheres(engineList, restitution):
 	"""`engineList` (from ``engines()``) with YADE's own Hertz-Mindlin for sphere-sphere and sphere-wall contacts
 	(Ig2_*_Sphere_ScGeom, Ip2_FrictMat_FrictMat_MindlinPhys with the same restitution, Law2_ScGeom_MindlinPhys_Mindlin):
 	an independent reference for the plugin's contact law in the sphere limit."""
-	from yade.wrapper import (Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom, InteractionLoop, Ip2_FrictMat_FrictMat_MindlinPhys,
-	                          Law2_ScGeom_MindlinPhys_Mindlin, MatchMaker)
+	from yade.wrapper import (
+	        Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom, InteractionLoop, Ip2_FrictMat_FrictMat_MindlinPhys, Law2_ScGeom_MindlinPhys_Mindlin,
+	        MatchMaker
+	)
 	loop = next(e for e in engineList if isinstance(e, InteractionLoop))
-	ours = [f for f in loop.geomDispatcher.functors if type(f).__name__ not in ('Ig2_Sphere_Sphere_SuperellipsoidGeom', 'Ig2_Wall_Sphere_SuperellipsoidGeom')]
+	ours = [
+	        f for f in loop.geomDispatcher.functors
+	        if type(f).__name__ not in ('Ig2_Sphere_Sphere_SuperellipsoidGeom', 'Ig2_Wall_Sphere_SuperellipsoidGeom')
+	]
 	phys = loop.physDispatcher.functors[0]
 	match = MatchMaker(algo='val', val=restitution)
 	phys.sphereFunctor = Ip2_FrictMat_FrictMat_MindlinPhys(en=match, es=match)
-	reference = InteractionLoop(ours + [Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True)], [phys],
-	                            list(loop.lawDispatcher.functors) + [Law2_ScGeom_MindlinPhys_Mindlin()], label=loop.label)
+	reference = InteractionLoop(
+	        ours + [Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True)], [phys],
+	        list(loop.lawDispatcher.functors) + [Law2_ScGeom_MindlinPhys_Mindlin()],
+	        label=loop.label
+	)
 	return [reference if e is loop else e for e in engineList]
 
 

@@ -56,7 +56,7 @@ def _clumpPhysicsCheck():
 
 	print("model | pose | dt [s] | e at dt | e at dt/20 | difference")
 	for model in ('se', 'ms3', 'ms5', 'ms9', 'ms17', 'sphere'):
-		for pose in (('flat', ) if model == 'sphere' else ('flat', 'on end')):
+		for pose in (('flat',) if model == 'sphere' else ('flat', 'on end')):
 			e, _, dt = rebound(model, pose)
 			fine, _, _ = rebound(model, pose, refinement=20)
 			print("%s | %s | %.3g | %.4f | %.4f | %+.2f %%" % (model, pose, dt, e, fine, 100 * (e / fine - 1)))
@@ -73,6 +73,7 @@ def _clumpPhysicsCheck():
 	O.reset()
 	O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
 	body('se', 'flat')
+
 	def refused(function, options):
 		try:
 			function(**options)

@@ -60,10 +60,16 @@ def _seEllipsoidsCheck():
 			for swapped in (False, True):
 				mat = newScene()
 				specs = [(c1, hl1, si1), (c2, hl2, si2)]
-				ids = [O.bodies.append(superellipsoid(tuple(c), hl, si, orientation=Q, material=mat)) for c, hl, si in (specs[::-1] if swapped else specs)]
+				ids = [
+				        O.bodies.append(superellipsoid(tuple(c), hl, si, orientation=Q, material=mat))
+				        for c, hl, si in (specs[::-1] if swapped else specs)
+				]
 				O.dt = 1e-7
 				O.step()
-				check(O.interactions.has(ids[0], ids[1]) and O.interactions[ids[0], ids[1]].isReal, "aligned pair %r/%r axis %d: no contact" % (hl1, hl2, axis))
+				check(
+				        O.interactions.has(ids[0], ids[1]) and O.interactions[ids[0], ids[1]].isReal,
+				        "aligned pair %r/%r axis %d: no contact" % (hl1, hl2, axis)
+				)
 				I = O.interactions[ids[0], ids[1]]
 				g = I.geom
 				n = np.array(g.normal)
@@ -81,17 +87,37 @@ def _seEllipsoidsCheck():
 				worst['normal'] = max(worst['normal'], dNormal)
 				ellipsoids = tuple(si1) == (2, 2) and tuple(si2) == (2, 2)
 				tolPoint = 1e-5 if ellipsoids else 0.02  # blocky tips are flat: a degenerate minimum, located less sharply
-				onSurface = max(abs(O.bodies[ids[0]].shape.insideOutside(O.bodies[ids[0]].state.ori.conjugate() * (g.point1 - O.bodies[ids[0]].state.pos))),
-				                abs(O.bodies[ids[1]].shape.insideOutside(O.bodies[ids[1]].state.ori.conjugate() * (g.point2 - O.bodies[ids[1]].state.pos))))
-				where = "aligned pair %r %r / %r %r along %s, %s, %s order" % (hl1, si1, hl2, si2, 'xyz'[axis], 'rotated by %r' % (Q,) if Q != Quaternion.Identity else 'unrotated',
-				                                                             'swapped' if swapped else 'given')
-				print("checkContactEllipsoids: %s: depth error %.2g (relative), contact point error %.2g, deepest points %.2g (/ smallest half-length), "
-				      "|n - n_ref| = %.2g, |F| of the deepest points on their surfaces %.2g, %d iterations" % (where, dDepth, dPoint, dTips, dNormal, onSurface, g.iterations))
+				onSurface = max(
+				        abs(
+				                O.bodies[ids[0]].shape.insideOutside(
+				                        O.bodies[ids[0]].state.ori.conjugate() * (g.point1 - O.bodies[ids[0]].state.pos)
+				                )
+				        ),
+				        abs(
+				                O.bodies[ids[1]].shape.insideOutside(
+				                        O.bodies[ids[1]].state.ori.conjugate() * (g.point2 - O.bodies[ids[1]].state.pos)
+				                )
+				        )
+				)
+				where = "aligned pair %r %r / %r %r along %s, %s, %s order" % (
+				        hl1, si1, hl2, si2, 'xyz'[axis], 'rotated by %r' %
+				        (Q,) if Q != Quaternion.Identity else 'unrotated', 'swapped' if swapped else 'given'
+				)
+				print(
+				        "checkContactEllipsoids: %s: depth error %.2g (relative), contact point error %.2g, deepest points %.2g (/ smallest half-length), "
+				        "|n - n_ref| = %.2g, |F| of the deepest points on their surfaces %.2g, %d iterations" %
+				        (where, dDepth, dPoint, dTips, dNormal, onSurface, g.iterations)
+				)
 				if not (dDepth < 1e-4):
 					failures.append("%s: penetrationDepth %.9g, analytic %.9g" % (where, g.penetrationDepth, overlap))
 				if not (dPoint < tolPoint and dTips < tolPoint):
-					failures.append("%s: contact point %r / deepest points %r %r, analytic %r / %r %r (error %.2g, %.2g of the smallest half-length, tolerance %g)" %
-					                (where, tuple(g.contactPoint), tuple(p1), tuple(p2), tuple(refPoint), tuple(tip1), tuple(tip2), dPoint, dTips, tolPoint))
+					failures.append(
+					        "%s: contact point %r / deepest points %r %r, analytic %r / %r %r (error %.2g, %.2g of the smallest half-length, tolerance %g)"
+					        % (
+					                where, tuple(g.contactPoint
+					                            ), tuple(p1), tuple(p2), tuple(refPoint), tuple(tip1), tuple(tip2), dPoint, dTips, tolPoint
+					        )
+					)
 				if not (onSurface < 1e-6):
 					failures.append("%s: deepest points off their surfaces, |F| = %.2g" % (where, onSurface))
 				if not (dNormal < 1e-5):
@@ -99,8 +125,11 @@ def _seEllipsoidsCheck():
 				if stats()['failures'] != 0:
 					failures.append("%s: Newton failures %r" % (where, stats()))
 			worst['swap'] = max(worst['swap'], np.linalg.norm(results[0][0] - results[1][0]) / size, np.linalg.norm(results[0][1] - results[1][1]))
-	print("checkContactEllipsoids: %d aligned pairs x (identity, rotated) x (given, swapped order): max relative depth error %.2g, "
-	      "max point error / size %.2g, max |n - n_ref| %.2g, max swap difference %.2g" % (len(pairs), worst['depth'], worst['point'], worst['normal'], worst['swap']))
+	print(
+	        "checkContactEllipsoids: %d aligned pairs x (identity, rotated) x (given, swapped order): max relative depth error %.2g, "
+	        "max point error / size %.2g, max |n - n_ref| %.2g, max swap difference %.2g" %
+	        (len(pairs), worst['depth'], worst['point'], worst['normal'], worst['swap'])
+	)
 	if not (worst['swap'] < 1e-6):
 		failures.append("swapping the bodies changes the contact point or normal by %g" % worst['swap'])
 
@@ -170,9 +199,11 @@ def _seEllipsoidsCheck():
 			dv = np.linalg.norm(np.array(b1.state.vel) - np.array(v1))
 			size = min(min(hl1), min(hl2))
 			energyErrors[(k, young)] = (dK, maxDepth / size)
-			print("checkContactEllipsoids: elastic frictionless collision %r %r / %r %r, E = %g Pa: %d contact steps, F_max = %.3g N, delta_max/size = %.3g, "
-			      "|dv1| = %.3g m/s; max |dP|/|P| = %.2g, max |dL|/|L| = %.2g (spin from R I R^T w: %.2g), dK/K after contact = %.3g; Newton %r" %
-			      (hl1, si1, hl2, si2, young, contactSteps, maxF, maxDepth / size, dv, dP, dL, dLw, dK, st))
+			print(
+			        "checkContactEllipsoids: elastic frictionless collision %r %r / %r %r, E = %g Pa: %d contact steps, F_max = %.3g N, delta_max/size = %.3g, "
+			        "|dv1| = %.3g m/s; max |dP|/|P| = %.2g, max |dL|/|L| = %.2g (spin from R I R^T w: %.2g), dK/K after contact = %.3g; Newton %r" %
+			        (hl1, si1, hl2, si2, young, contactSteps, maxF, maxDepth / size, dv, dP, dL, dLw, dK, st)
+			)
 			where = "collision %r/%r, E = %g" % (si1, si2, young)
 			check(contactSteps > 20, "%s: contact lasted %d steps" % (where, contactSteps))
 			check(not any(I.isReal for I in O.interactions), "%s: bodies still in contact" % where)
@@ -192,7 +223,10 @@ def _seEllipsoidsCheck():
 		where = "elastic collision %r/%r" % (pairsB[k][1], pairsB[k][3])
 		check(abs(dK9) < tol, "%s, E = 1e9 Pa (delta/size %.3g): kinetic energy changed by %g (relative), tolerance %g" % (where, r9, dK9, tol))
 		check(abs(dK7) < 0.03, "%s, E = 1e7 Pa (delta/size %.3g): kinetic energy changed by %g (relative)" % (where, r7, dK7))
-		check(abs(dK9) < 0.6 * abs(dK7), "%s: the energy error does not fall with the overlap: %g at delta/size %.3g, %g at %.3g" % (where, dK7, r7, dK9, r9))
+		check(
+		        abs(dK9) < 0.6 * abs(dK7),
+		        "%s: the energy error does not fall with the overlap: %g at delta/size %.3g, %g at %.3g" % (where, dK7, r7, dK9, r9)
+		)
 
 	check(not failures, "aligned pairs: %d failures:\n" % len(failures) + "\n".join(failures))
 

@@ -19,8 +19,12 @@ def _facetHistoryCheck():
 
 	g, speed, L = 9.81, 0.1, 0.2
 	mat = O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
-	floor = O.bodies.append([utils.facet((Vector3(0, 0, 0), Vector3(L, 0, 0), Vector3(L, L, 0)), material=mat),
-	                         utils.facet((Vector3(0, 0, 0), Vector3(L, L, 0), Vector3(0, L, 0)), material=mat)])
+	floor = O.bodies.append(
+	        [
+	                utils.facet((Vector3(0, 0, 0), Vector3(L, 0, 0), Vector3(L, L, 0)), material=mat),
+	                utils.facet((Vector3(0, 0, 0), Vector3(L, L, 0), Vector3(0, L, 0)), material=mat)
+	        ]
+	)
 	el = O.bodies.append(superellipsoid((0.12, 0.09, 0.01), (0.02, 0.01, 0.01), material=mat))
 	O.bodies[el].state.blockedDOFs = 'xyXYZ'
 	O.engines = engines(gravity=(0, 0, -g), restitution=0.3)
@@ -42,11 +46,14 @@ def _facetHistoryCheck():
 			shear.append(sum((I.phys.shearForce for I in contacts), Vector3.Zero).norm())
 	crossed = (before > 0) != (side() > 0)
 	worst = max(abs(s / friction - 1) for s in shear)
-	print("checkContactFacetHistory: crossed %s, facets carrying the contact per step %d..%d, tangential force %.5f..%.5f N (mu m g = %.5f, worst %.2f %%)" %
-	      (crossed, min(owners), max(owners), min(shear), max(shear), friction, 100 * worst))
+	print(
+	        "checkContactFacetHistory: crossed %s, facets carrying the contact per step %d..%d, tangential force %.5f..%.5f N (mu m g = %.5f, worst %.2f %%)"
+	        % (crossed, min(owners), max(owners), min(shear), max(shear), friction, 100 * worst)
+	)
 	check(crossed, "the contact did not cross the diagonal")
 	check(min(owners) == 1 and max(owners) == 1, "facets carrying the contact: %d to %d" % (min(owners), max(owners)))
 	check(worst < 0.01, "tangential force departs from mu m g by %.1f %% (history lost at the crossing?)" % (100 * worst))
+
 
 try:
 	_facetHistoryCheck()

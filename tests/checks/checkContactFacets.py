@@ -74,22 +74,37 @@ def _seFacetsCheck():
 		dist = (c - closest).norm()
 		overlap, normal = R - dist, (c - closest) / dist
 		I, J = real(f, se), real(fs, sp)
-		check(I is not None and J is not None, "facet contact at %r not detected (super-ellipsoid %s, sphere %s)" % (centre, I is not None, J is not None))
+		check(
+		        I is not None and J is not None,
+		        "facet contact at %r not detected (super-ellipsoid %s, sphere %s)" % (centre, I is not None, J is not None)
+		)
 		gse, gsp = I.geom, J.geom
-		print("checkContactFacets: facet, centre %r: overlap %.6g (analytic %.6g, YADE sphere %.6g), normal %s (analytic %s), force %.4g N (sphere %.4g N)" %
-		      (centre, gse.penetrationDepth, overlap, gsp.penetrationDepth, gse.normal, normal, I.phys.normalForce.norm(), J.phys.normalForce.norm()))
+		print(
+		        "checkContactFacets: facet, centre %r: overlap %.6g (analytic %.6g, YADE sphere %.6g), normal %s (analytic %s), force %.4g N (sphere %.4g N)"
+		        %
+		        (centre, gse.penetrationDepth, overlap, gsp.penetrationDepth, gse.normal, normal, I.phys.normalForce.norm(), J.phys.normalForce.norm())
+		)
 		check(abs(gse.penetrationDepth - overlap) < 1e-6 * R, "facet, centre %r: overlap %g, analytic %g" % (centre, gse.penetrationDepth, overlap))
-		check(abs(gsp.penetrationDepth - overlap) < 1e-6 * R, "facet, centre %r: YADE sphere overlap %g, analytic %g" % (centre, gsp.penetrationDepth, overlap))
+		check(
+		        abs(gsp.penetrationDepth - overlap) < 1e-6 * R,
+		        "facet, centre %r: YADE sphere overlap %g, analytic %g" % (centre, gsp.penetrationDepth, overlap)
+		)
 		check((gse.normal - normal).norm() < 1e-6, "facet, centre %r: normal %s, analytic %s" % (centre, gse.normal, normal))
-		check(abs(I.phys.normalForce.norm() - J.phys.normalForce.norm()) < 1e-6 * J.phys.normalForce.norm(),
-		      "facet, centre %r: normal force %g, YADE sphere %g" % (centre, I.phys.normalForce.norm(), J.phys.normalForce.norm()))
+		check(
+		        abs(I.phys.normalForce.norm() - J.phys.normalForce.norm()) < 1e-6 * J.phys.normalForce.norm(),
+		        "facet, centre %r: normal force %g, YADE sphere %g" % (centre, I.phys.normalForce.norm(), J.phys.normalForce.norm())
+		)
 		check(finite() and failures() == 0, "facet, centre %r: NaN or Newton failures" % (centre,))
 
 	# (b) frictionless ellipsoid sliding across the shared diagonal of two coplanar facets (a square floor)
 	mat = newScene(frictionAngle=0, restitution=0.3)
 	L = 0.1
-	floor = O.bodies.append([utils.facet((Vector3(0, 0, 0), Vector3(L, 0, 0), Vector3(L, L, 0)), material=mat),
-	                         utils.facet((Vector3(0, 0, 0), Vector3(L, L, 0), Vector3(0, L, 0)), material=mat)])
+	floor = O.bodies.append(
+	        [
+	                utils.facet((Vector3(0, 0, 0), Vector3(L, 0, 0), Vector3(L, L, 0)), material=mat),
+	                utils.facet((Vector3(0, 0, 0), Vector3(L, L, 0), Vector3(0, L, 0)), material=mat)
+	        ]
+	)
 	a, b, c = 0.02, 0.01, 0.01
 	el = O.bodies.append(superellipsoid((0.05, 0.02, c), (a, b, c), (2, 2), material=mat))
 	O.dt = criticalTimeStep(0.05)
@@ -109,8 +124,11 @@ def _seFacetsCheck():
 	jump = max(abs(fzs[k + 1] - fzs[k]) for k in range(len(fzs) - 1))
 	zs = [r[2] for r in rec]
 	double = sum(1 for r in rec if r[3] > 1)
-	print("checkContactFacets: sliding across the shared edge: crossed %s, vertical force in [%.4f, %.4f] N (m g = %.4f), max step-to-step jump %.3g N, "
-	      "z in [%.6f, %.6f] (c = %g), %d steps with two facet contacts; Newton failures %d" % (crossed, min(fzs), max(fzs), m * g, jump, min(zs), max(zs), c, double, failures()))
+	print(
+	        "checkContactFacets: sliding across the shared edge: crossed %s, vertical force in [%.4f, %.4f] N (m g = %.4f), max step-to-step jump %.3g N, "
+	        "z in [%.6f, %.6f] (c = %g), %d steps with two facet contacts; Newton failures %d" %
+	        (crossed, min(fzs), max(fzs), m * g, jump, min(zs), max(zs), c, double, failures())
+	)
 	check(crossed, "the ellipsoid did not cross the shared edge")
 	# checked at the end, so that the other parts run and print too
 	expect(min(fzs) > 0.9 * m * g and max(fzs) < 1.1 * m * g, "vertical force in [%g, %g], m g = %g" % (min(fzs), max(fzs), m * g))
@@ -129,14 +147,19 @@ def _seFacetsCheck():
 	O.step()
 	I, J = real(p1, p2), real(f, p3)
 	check(I is not None and J is not None, "deep overlaps not detected")
-	print("checkContactFacets: deep overlaps: pair depth %.4g m (%.0f %% of the smallest half-length), force %.4g N; facet depth %.4g m, force %.4g N" %
-	      (I.geom.penetrationDepth, 100 * I.geom.penetrationDepth / 0.01, I.phys.normalForce.norm(), J.geom.penetrationDepth, J.phys.normalForce.norm()))
+	print(
+	        "checkContactFacets: deep overlaps: pair depth %.4g m (%.0f %% of the smallest half-length), force %.4g N; facet depth %.4g m, force %.4g N" %
+	        (I.geom.penetrationDepth, 100 * I.geom.penetrationDepth / 0.01, I.phys.normalForce.norm(), J.geom.penetrationDepth, J.phys.normalForce.norm())
+	)
 	O.run(2000, True)
 	check(finite(), "deep overlaps: NaN")
 	check(not real(p1, p2) and not real(f, p3), "deep overlaps: the bodies were not pushed apart")
 	v12 = (O.bodies[p2].state.vel - O.bodies[p1].state.vel).dot(O.bodies[p2].state.pos - O.bodies[p1].state.pos)
-	print("checkContactFacets: deep overlaps after 2000 steps: separating pair (v.d = %.3g), particle above the facet at z + 0.5 = %.4g, velocities %.3g, %.3g, %.3g m/s; Newton failures %d" %
-	      (v12, O.bodies[p3].state.pos[2] + 0.5, O.bodies[p1].state.vel.norm(), O.bodies[p2].state.vel.norm(), O.bodies[p3].state.vel.norm(), failures()))
+	print(
+	        "checkContactFacets: deep overlaps after 2000 steps: separating pair (v.d = %.3g), particle above the facet at z + 0.5 = %.4g, velocities %.3g, %.3g, %.3g m/s; Newton failures %d"
+	        %
+	        (v12, O.bodies[p3].state.pos[2] + 0.5, O.bodies[p1].state.vel.norm(), O.bodies[p2].state.vel.norm(), O.bodies[p3].state.vel.norm(), failures())
+	)
 	check(v12 > 0 and O.bodies[p3].state.vel[2] > 0 and O.bodies[p3].state.pos[2] > -0.5, "deep overlaps: not separating")
 	check(failures() == 0, "deep overlaps: %d Newton failures" % failures())
 
@@ -145,7 +168,9 @@ def _seFacetsCheck():
 	O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
 	hl = (0.02, 0.015, 0.01)
 	lower = O.bodies.append(superellipsoid((0, 0, hl[2]), hl, (8, 8), material=mat))
-	upper = O.bodies.append(superellipsoid((0.002, 0.001, 3 * hl[2] + 0.0005), hl, (8, 8), orientation=Quaternion((1, 0.3, 0), math.radians(1)), material=mat))
+	upper = O.bodies.append(
+	        superellipsoid((0.002, 0.001, 3 * hl[2] + 0.0005), hl, (8, 8), orientation=Quaternion((1, 0.3, 0), math.radians(1)), material=mat)
+	)
 	O.dt = criticalTimeStep(0.05)
 	ok = True
 	for n in range(int(0.6 / O.dt)):
@@ -162,9 +187,13 @@ def _seFacetsCheck():
 		I = real(lower, upper)
 		Fz += (I.phys.normalForce[2] + I.phys.shearForce[2] if I else 0.0) / window
 	Ru = np.array(su.ori.toRotationMatrix())
-	print("checkContactFacets: stacked s=8 blocks: upper z = %.6f, lower z = %.6f (c = %g), upper tilt %.2g rad, contact force (mean of 200 steps) %.4f N (m g = %.4f), "
-	      "|v| %.2g / %.2g m/s; Newton %r" % (su.pos[2], sl.pos[2], hl[2], math.hypot(Ru[2, 0], Ru[2, 1]), Fz, mu * g, su.vel.norm(), sl.vel.norm(),
-	                                        O.engines[2].geomDispatcher.functors[0].stats()))
+	print(
+	        "checkContactFacets: stacked s=8 blocks: upper z = %.6f, lower z = %.6f (c = %g), upper tilt %.2g rad, contact force (mean of 200 steps) %.4f N (m g = %.4f), "
+	        "|v| %.2g / %.2g m/s; Newton %r" % (
+	                su.pos[2], sl.pos[2], hl[2], math.hypot(Ru[2, 0], Ru[2, 1]), Fz, mu * g, su.vel.norm(), sl.vel.norm(),
+	                O.engines[2].geomDispatcher.functors[0].stats()
+	        )
+	)
 	check(I is not None, "stacked blocks: the upper block lost contact")
 	check(abs(su.pos[2] - 3 * hl[2]) < 0.02 * hl[2] and abs(sl.pos[2] - hl[2]) < 0.02 * hl[2], "stacked blocks: heights %g, %g" % (su.pos[2], sl.pos[2]))
 	check(math.hypot(Ru[2, 0], Ru[2, 1]) < 1e-3, "stacked blocks: the upper block did not settle flat")
@@ -185,8 +214,10 @@ def _seFacetsCheck():
 	check(Ib is not None and Is is not None, "mixed scene: contacts lost (box %s, sphere %s)" % (Ib is not None, Is is not None))
 	Fb = (Ib.phys.normalForce + Ib.phys.shearForce).norm()
 	Fs = (Is.phys.normalForce + Is.phys.shearForce).norm()
-	print("checkContactFacets: mixed scene: box-ellipsoid force %.5f N ((m_e + m_s) g = %.5f), ellipsoid-sphere force %.5f N (m_s g = %.5f, %s), sphere z = %.5f; Newton %r" %
-	      (Fb, (me + ms) * g, Fs, ms * g, type(Is.geom).__name__, O.bodies[sp].state.pos[2], O.engines[2].geomDispatcher.functors[1].stats()))
+	print(
+	        "checkContactFacets: mixed scene: box-ellipsoid force %.5f N ((m_e + m_s) g = %.5f), ellipsoid-sphere force %.5f N (m_s g = %.5f, %s), sphere z = %.5f; Newton %r"
+	        % (Fb, (me + ms) * g, Fs, ms * g, type(Is.geom).__name__, O.bodies[sp].state.pos[2], O.engines[2].geomDispatcher.functors[1].stats())
+	)
 	check(finite(), "mixed scene: NaN")
 	check(abs(Fb - (me + ms) * g) < 0.01 * (me + ms) * g, "mixed scene: box force %g, expected %g" % (Fb, (me + ms) * g))
 	check(abs(Fs - ms * g) < 0.01 * ms * g, "mixed scene: ellipsoid-sphere force %g, expected %g" % (Fs, ms * g))

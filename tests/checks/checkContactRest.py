@@ -49,8 +49,10 @@ def _seRestCheck():
 	# (a), (b) ellipsoid lying on its long side
 	a, b, c = 0.02, 0.01, 0.01
 	s, R, real, force, failures = drop((a, b, c), (2, 2), 'wall', 0.0)
-	print("checkContactRest: ellipsoid on a Wall without rolling resistance, after 1.5 s: z = %.5f, |v| = %.3g m/s, |w| = %.3g rad/s "
-	      "(rolls/rocks on: no rolling dissipation in a point contact)" % (s.pos[2], s.vel.norm(), s.angVel.norm()))
+	print(
+	        "checkContactRest: ellipsoid on a Wall without rolling resistance, after 1.5 s: z = %.5f, |v| = %.3g m/s, |w| = %.3g rad/s "
+	        "(rolls/rocks on: no rolling dissipation in a point contact)" % (s.pos[2], s.vel.norm(), s.angVel.norm())
+	)
 	Estar = E / (2 * (1 - nu * nu))
 	Rstar = hertzEllipticalRadius(c / (a * a), c / (b * b))
 	tiltBound = 0.05 * Rstar / (a * a / c - c)
@@ -61,15 +63,22 @@ def _seRestCheck():
 		longAxisTilt = abs(R[2, 0])  # z component of the local x (long) axis
 		zRef = math.sqrt(c * c * (1 - longAxisTilt**2) + a * a * longAxisTilt**2) - delta  # lowest point of the tilted ellipsoid
 		hertzRadii = [I.geom.hertzRadius for I in real]
-		print("checkContactRest: ellipsoid on %s, rollingFriction 0.05: z = %.7f (lowest point - delta_Hertz = %.7f, delta = %.3g), long axis z-component %.2g, "
-		      "|v| = %.2g, |w| = %.2g, %d contact(s), R* = %s (analytic %.5f), F = %s (m g = %.5f); Newton failures %d" %
-		      (floor, s.pos[2], zRef, delta, longAxisTilt, s.vel.norm(), s.angVel.norm(), len(real), ["%.5f" % r for r in hertzRadii], Rstar, force, m * g, failures))
+		print(
+		        "checkContactRest: ellipsoid on %s, rollingFriction 0.05: z = %.7f (lowest point - delta_Hertz = %.7f, delta = %.3g), long axis z-component %.2g, "
+		        "|v| = %.2g, |w| = %.2g, %d contact(s), R* = %s (analytic %.5f), F = %s (m g = %.5f); Newton failures %d" % (
+		                floor, s.pos[2], zRef, delta, longAxisTilt, s.vel.norm(), s.angVel.norm(), len(real), ["%.5f" % r for r in hertzRadii
+		                                                                                                      ], Rstar, force, m * g, failures
+		        )
+		)
 		where = "ellipsoid on %s" % floor
 		check(len(real) >= 1, "%s: not in contact" % where)
 		check(longAxisTilt < tiltBound, "%s: not lying on its long side, long axis z-component %g (bound %g)" % (where, longAxisTilt, tiltBound))
 		check(abs(s.pos[2] - zRef) < 0.05 * delta, "%s: centre height %.8g, c - delta = %.8g (delta %.3g)" % (where, s.pos[2], zRef, delta))
 		check(s.vel.norm() < 1e-4 and s.angVel.norm() < 1e-2, "%s: not at rest, |v| = %g, |w| = %g" % (where, s.vel.norm(), s.angVel.norm()))
-		check(abs(force[2] - m * g) < 1e-3 * m * g and math.hypot(force[0], force[1]) < 1e-3 * m * g, "%s: contact force %s, m g = %g" % (where, force, m * g))
+		check(
+		        abs(force[2] - m * g) < 1e-3 * m * g and math.hypot(force[0], force[1]) < 1e-3 * m * g,
+		        "%s: contact force %s, m g = %g" % (where, force, m * g)
+		)
 		check(all(abs(r - Rstar) < 0.01 * Rstar for r in hertzRadii), "%s: Hertz radius %s, analytic %g" % (where, hertzRadii, Rstar))
 		check(failures == 0, "%s: %d Newton failures" % (where, failures))
 
@@ -96,14 +105,25 @@ def _seRestCheck():
 		force = sum((I.phys.normalForce + I.phys.shearForce for I in real), Vector3.Zero)
 		depth = max([I.geom.penetrationDepth for I in real] or [0])
 		offsets = [math.hypot((I.geom.contactPoint - s.pos)[0], (I.geom.contactPoint - s.pos)[1]) for I in real]
-		print("checkContactRest: block s=8 on %s: z = %.7f (c = %g, overlap %.3g), max tilt over %d steps %.2g rad, |v_z| <= %.2g m/s; "
-		      "horizontal w: mean %.2g, max %.2g rad/s (chatter; contact point %s mm off centre); spin about the vertical %.3g rad/s; F = %s (m g = %.5f); Newton failures %d" %
-		      (floor, s.pos[2], hl[2], depth, window, tilt, vzMax, math.hypot(wMean[0], wMean[1]), wMax, ["%.2f" % (1e3 * o) for o in offsets], wMean[2], force, m * g, failures))
+		print(
+		        "checkContactRest: block s=8 on %s: z = %.7f (c = %g, overlap %.3g), max tilt over %d steps %.2g rad, |v_z| <= %.2g m/s; "
+		        "horizontal w: mean %.2g, max %.2g rad/s (chatter; contact point %s mm off centre); spin about the vertical %.3g rad/s; F = %s (m g = %.5f); Newton failures %d"
+		        % (
+		                floor, s.pos[2], hl[2], depth, window, tilt, vzMax, math.hypot(wMean[0], wMean[1]), wMax, ["%.2f" % (1e3 * o) for o in offsets
+		                                                                                                          ], wMean[2], force, m * g, failures
+		        )
+		)
 		where = "block on %s" % floor
 		check(len(real) >= 1, "%s: not in contact" % where)
 		check(tilt < 1e-4, "%s: not lying flat, tilt up to %g rad" % (where, tilt))
-		check(abs(s.pos[2] - (hl[2] - depth)) < 1e-3 * hl[2] and 0 < depth < 0.02 * hl[2], "%s: centre height %g, c = %g, overlap %g" % (where, s.pos[2], hl[2], depth))
-		check(max(zs) - min(zs) < 1e-3 * depth + 1e-9 and vzMax < 1e-4, "%s: still bouncing: z in [%g, %g], |v_z| up to %g" % (where, min(zs), max(zs), vzMax))
+		check(
+		        abs(s.pos[2] - (hl[2] - depth)) < 1e-3 * hl[2] and 0 < depth < 0.02 * hl[2],
+		        "%s: centre height %g, c = %g, overlap %g" % (where, s.pos[2], hl[2], depth)
+		)
+		check(
+		        max(zs) - min(zs) < 1e-3 * depth + 1e-9 and vzMax < 1e-4,
+		        "%s: still bouncing: z in [%g, %g], |v_z| up to %g" % (where, min(zs), max(zs), vzMax)
+		)
 		check(math.hypot(wMean[0], wMean[1]) < 1e-3, "%s: still rocking, mean horizontal angular velocity %s" % (where, wMean))
 		check(abs(force[2] - m * g) < 2e-2 * m * g, "%s: vertical contact force %g, m g = %g" % (where, force[2], m * g))
 		check(failures == 0, "%s: %d Newton failures" % (where, failures))

@@ -36,7 +36,12 @@ def _seContactSaveLoadCheck():
 		O.dt = criticalTimeStep(0.05)
 
 	def snapshot():
-		return [tuple(tuple(v) for v in (b.state.pos, b.state.vel, b.state.angVel, b.state.angMom)) + (tuple(b.state.ori[i] for i in range(4)),) for b in O.bodies]
+		return [
+		        tuple(tuple(v)
+		              for v in (b.state.pos, b.state.vel, b.state.angVel, b.state.angMom)) + (tuple(b.state.ori[i]
+		                                                                                            for i in range(4)),)
+		        for b in O.bodies
+		]
 
 	names = ('pos', 'vel', 'angVel', 'angMom', 'ori')
 
@@ -70,8 +75,13 @@ def _seContactSaveLoadCheck():
 			O.run(N, True)
 			got = snapshot()
 			d = difference(ref, got)
-			print("checkContactSaveLoad: %s: saved at step %d with %d contacts (%d super-ellipsoid, %d with shear history); after %d more steps max relative difference %s; Newton %r" %
-			      (os.path.basename(target), K, len(contacts), se, sliding, N, ', '.join('%s %.2g' % (k, d[k]) for k in names), O.engines[2].geomDispatcher.functors[0].stats()))
+			print(
+			        "checkContactSaveLoad: %s: saved at step %d with %d contacts (%d super-ellipsoid, %d with shear history); after %d more steps max relative difference %s; Newton %r"
+			        % (
+			                os.path.basename(target), K, len(contacts), se, sliding, N, ', '.join('%s %.2g' % (k, d[k]) for k in names
+			                                                                                     ), O.engines[2].geomDispatcher.functors[0].stats()
+			        )
+			)
 			check(max(d.values()) <= 1e-10, "%s: the run after load departs from the run without save/load by %r (relative)" % (target, d))
 		check(refStats['failures'] == 0, "Newton failures %r" % refStats)
 	finally:

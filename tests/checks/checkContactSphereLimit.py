@@ -42,10 +42,12 @@ def _seSphereLimitCheck():
 		mat = O.materials.append(FrictMat(young=E, poisson=nu, density=rho, frictionAngle=frictionAngle))
 		O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=restitution), restitution)
 		gap = 1.002 * R
-		ids = [O.bodies.append(superellipsoid((-gap, 0, 0), (R, R, R), (2, 2), material=mat)),
-		       O.bodies.append(superellipsoid((gap, 0, 0), (R, R, R), (2, 2), material=mat)),
-		       O.bodies.append(utils.sphere((-gap, 1, 0), R, material=mat)),
-		       O.bodies.append(utils.sphere((gap, 1, 0), R, material=mat))]
+		ids = [
+		        O.bodies.append(superellipsoid((-gap, 0, 0), (R, R, R), (2, 2), material=mat)),
+		        O.bodies.append(superellipsoid((gap, 0, 0), (R, R, R), (2, 2), material=mat)),
+		        O.bodies.append(utils.sphere((-gap, 1, 0), R, material=mat)),
+		        O.bodies.append(utils.sphere((gap, 1, 0), R, material=mat))
+		]
 		for k, i in enumerate(ids):
 			sgn = 1 if k % 2 == 0 else -1
 			state(i).vel = (sgn * vn, sgn * vt, 0)
@@ -59,8 +61,10 @@ def _seSphereLimitCheck():
 				I = realInteraction(i, j)
 				row.append((I.geom.penetrationDepth, I.phys.normalForce.norm(), I.phys.shearForce.norm()) if I else (0.0, 0.0, 0.0))
 			rec.append(row)
-		check(not any(O.interactions.has(ids[a], ids[b]) and O.interactions[ids[a], ids[b]].isReal for a in (0, 1) for b in (2, 3)),
-		      "cross contacts between the super-ellipsoid pair and the sphere pair")
+		check(
+		        not any(O.interactions.has(ids[a], ids[b]) and O.interactions[ids[a], ids[b]].isReal for a in (0, 1) for b in (2, 3)),
+		        "cross contacts between the super-ellipsoid pair and the sphere pair"
+		)
 		stats = O.engines[2].geomDispatcher.functors[0].stats()
 		check(stats['failures'] == 0, "Newton failures: %r" % stats)
 		return ids, rec, stats
@@ -79,8 +83,10 @@ def _seSphereLimitCheck():
 	nSe, nSp = contactSteps(rec, 0), contactSteps(rec, 1)
 	vSe, vSp = state(ids[1]).vel[0], state(ids[3]).vel[0]
 	eSe = (state(ids[1]).vel[0] - state(ids[0]).vel[0]) / (2 * v)
-	print("checkContactSphereLimit: head-on e=%g: %d/%d contact steps (super-ellipsoid/sphere), max |dF|/Fmax = %.2g, max |d delta|/delta_max = %.2g, "
-	      "rebound %.6f / %.6f m/s, e_measured = %.4f, Newton %r" % (e, nSe, nSp, dF, dD, vSe, vSp, eSe, stats))
+	print(
+	        "checkContactSphereLimit: head-on e=%g: %d/%d contact steps (super-ellipsoid/sphere), max |dF|/Fmax = %.2g, max |d delta|/delta_max = %.2g, "
+	        "rebound %.6f / %.6f m/s, e_measured = %.4f, Newton %r" % (e, nSe, nSp, dF, dD, vSe, vSp, eSe, stats)
+	)
 	check(dF < 0.01 and dD < 0.01, "force-overlap curve differs from YADE's spheres: |dF|/Fmax = %g, |d delta|/delta_max = %g" % (dF, dD))
 	check(abs(nSe - nSp) <= max(1, 0.01 * nSp), "contact duration %d steps vs %d for spheres" % (nSe, nSp))
 	check(abs(vSe - vSp) < 0.01 * abs(vSp), "rebound velocity %g vs %g for spheres" % (vSe, vSp))
@@ -91,8 +97,10 @@ def _seSphereLimitCheck():
 	ids, rec, stats = collide(e, 0.2, v, vt, w0, 300)
 	se = [(state(i).vel[0], state(i).vel[1], state(i).angVel[2]) for i in ids[:2]]
 	sp = [(state(i).vel[0], state(i).vel[1], state(i).angVel[2]) for i in ids[2:]]
-	print("checkContactSphereLimit: oblique (vn=%g, vt=%g, w0=%g, phi=0.2): super-ellipsoid v=(%.6f, %.6f) w=%.5f; sphere v=(%.6f, %.6f) w=%.5f; Newton %r" %
-	      (v, vt, w0, se[1][0], se[1][1], se[1][2], sp[1][0], sp[1][1], sp[1][2], stats))
+	print(
+	        "checkContactSphereLimit: oblique (vn=%g, vt=%g, w0=%g, phi=0.2): super-ellipsoid v=(%.6f, %.6f) w=%.5f; sphere v=(%.6f, %.6f) w=%.5f; Newton %r"
+	        % (v, vt, w0, se[1][0], se[1][1], se[1][2], sp[1][0], sp[1][1], sp[1][2], stats)
+	)
 	check(any(r[0][2] > 0 for r in rec), "oblique: no shear force")
 	for k, name in ((0, 'x velocity'), (1, 'y velocity'), (2, 'spin')):
 		for b in (0, 1):
@@ -110,7 +118,10 @@ def _seSphereLimitCheck():
 		dvn = state(ids[k]).vel[0] + v2
 		vtRef, wRef = mu * dvn, w0 - R * mu * m * dvn / I0  # body at +x: friction opposes its contact point's -y slip
 		vy, wz = state(ids[k]).vel[1], state(ids[k]).angVel[2]
-		print("checkContactSphereLimit: spinning head-on, %s: dv_n = %.6f, v_t = %.6f (mu dv_n: %.6f), w = %.4f (impulse balance %.4f)" % (name, dvn, vy, vtRef, wz, wRef))
+		print(
+		        "checkContactSphereLimit: spinning head-on, %s: dv_n = %.6f, v_t = %.6f (mu dv_n: %.6f), w = %.4f (impulse balance %.4f)" %
+		        (name, dvn, vy, vtRef, wz, wRef)
+		)
 		check(abs(vy - vtRef) < 0.03 * abs(vtRef), "spinning head-on, %s: tangential rebound %g, impulse balance %g" % (name, vy, vtRef))
 		check(abs(wz - wRef) < 0.03 * abs(wRef - w0), "spinning head-on, %s: spin %g, impulse balance %g" % (name, wz, wRef))
 
@@ -125,8 +136,10 @@ def _seSphereLimitCheck():
 		dmax = max(r[k][0] for r in rec)
 		fmax = max(r[k][1] for r in rec)
 		vout = state(ids[1 + 2 * k]).vel[0]
-		print("checkContactSphereLimit: elastic %s: t_c = %.5g s (Hertz %.5g, dt %.2g), delta_max = %.5g m (Hertz %.5g), F_max = %.5g N (Hertz %.5g), rebound %.6f (v = %g)" %
-		      (name, tc, tHertz, O.dt, dmax, deltaMax, fmax, Fhertz, vout, v))
+		print(
+		        "checkContactSphereLimit: elastic %s: t_c = %.5g s (Hertz %.5g, dt %.2g), delta_max = %.5g m (Hertz %.5g), F_max = %.5g N (Hertz %.5g), rebound %.6f (v = %g)"
+		        % (name, tc, tHertz, O.dt, dmax, deltaMax, fmax, Fhertz, vout, v)
+		)
 		check(abs(tc - tHertz) < 0.01 * tHertz + O.dt, "elastic %s: contact time %g s, Hertz %g s" % (name, tc, tHertz))
 		check(abs(dmax - deltaMax) < 0.01 * deltaMax, "elastic %s: max overlap %g, Hertz %g" % (name, dmax, deltaMax))
 		check(abs(fmax - Fhertz) < 0.015 * Fhertz, "elastic %s: peak force %g, Hertz %g" % (name, fmax, Fhertz))
@@ -159,8 +172,10 @@ def _seSphereLimitCheck():
 	for k, name, i in ((0, 'super-ellipsoid', se), (1, 'sphere (hertzian=True)', sp)):
 		tc = contactSteps(rec, k) * O.dt
 		dmax = max(r[k][0] for r in rec)
-		print("checkContactSphereLimit: wall, %s: t_c = %.5g s (Hertz R*=R: %.5g; R*=R/2 as hertzian=False: %.5g), delta_max = %.5g (Hertz %.5g), rebound %.6f" %
-		      (name, tc, tHertz, tDefault, dmax, deltaMax, state(i).vel[2]))
+		print(
+		        "checkContactSphereLimit: wall, %s: t_c = %.5g s (Hertz R*=R: %.5g; R*=R/2 as hertzian=False: %.5g), delta_max = %.5g (Hertz %.5g), rebound %.6f"
+		        % (name, tc, tHertz, tDefault, dmax, deltaMax, state(i).vel[2])
+		)
 		check(rec[-1][k][1] == 0 and state(i).vel[2] > 0, "wall, %s: no rebound" % name)
 		check(abs(tc - tHertz) < 0.01 * tHertz + O.dt, "wall, %s: contact time %g s, Hertz sphere-on-flat %g s" % (name, tc, tHertz))
 		check(abs(dmax - deltaMax) < 0.01 * deltaMax, "wall, %s: max overlap %g, Hertz %g" % (name, dmax, deltaMax))

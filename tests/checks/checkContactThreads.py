@@ -76,9 +76,13 @@ with open(OUTPUT, 'w') as f:
 				f.write('OUTPUT = %r\n' % output + script)
 			env = dict(os.environ)  # YADE_PREFIX, PYTHONPATH, HOME pass through
 			env['OMP_NUM_THREADS'] = str(threads)
-			proc = subprocess.run([yade, '-j%d' % threads, '-n', '-x', path], env=env, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=120)
-			check(proc.returncode == 0 and os.path.exists(output),
-			      "yade -j%d failed (exit %d):\n%s" % (threads, proc.returncode, proc.stdout.decode(errors='replace')[-3000:]))
+			proc = subprocess.run(
+			        [yade, '-j%d' % threads, '-n', '-x', path], env=env, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=120
+			)
+			check(
+			        proc.returncode == 0 and os.path.exists(output),
+			        "yade -j%d failed (exit %d):\n%s" % (threads, proc.returncode, proc.stdout.decode(errors='replace')[-3000:])
+			)
 			with open(output) as f:
 				results[threads] = json.load(f)
 		r1, r2 = results[1], results[2]
@@ -87,8 +91,11 @@ with open(OUTPUT, 'w') as f:
 		# q and -q are the same rotation
 		dq = max(min(max(abs(a - b) for a, b in zip(p, q)), max(abs(a + b) for a, b in zip(p, q))) for p, q in zip(r1['ori'], r2['ori']))
 		dv = max(abs(a - b) for p, q in zip(r1['vel'], r2['vel']) for a, b in zip(p, q))
-		print("checkContactThreads: -j1 vs -j2 (%s / %s threads), 30 super-ellipsoids, 6 clumps, 4 spheres, 3000 steps, %d / %d contacts at the end (%d clump-member contacts in 30 samples): max |dx| = %.3g m (%.3g of the smallest half-length), "
-		      "max |dq| = %.3g, max |dv| = %.3g m/s; Newton -j1 %r, -j2 %r" % (r1['threads'], r2['threads'], r1['contacts'], r2['contacts'], r1['memberContacts'], dx, dx / size, dq, dv, r1['stats'], r2['stats']))
+		print(
+		        "checkContactThreads: -j1 vs -j2 (%s / %s threads), 30 super-ellipsoids, 6 clumps, 4 spheres, 3000 steps, %d / %d contacts at the end (%d clump-member contacts in 30 samples): max |dx| = %.3g m (%.3g of the smallest half-length), "
+		        "max |dq| = %.3g, max |dv| = %.3g m/s; Newton -j1 %r, -j2 %r" %
+		        (r1['threads'], r2['threads'], r1['contacts'], r2['contacts'], r1['memberContacts'], dx, dx / size, dq, dv, r1['stats'], r2['stats'])
+		)
 		check(r2['threads'] in (None, 2), "the -j2 run used %r threads" % r2['threads'])
 		check(r1['memberContacts'] >= 30, "too few contacts of clump members to test: %d in 30 samples" % r1['memberContacts'])
 		check(r1['contacts'] >= 5 and r1['stats']['contactsSolved'] > 1000, "too few contacts to test: %d, %r" % (r1['contacts'], r1['stats']))

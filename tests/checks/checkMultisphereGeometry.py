@@ -85,7 +85,10 @@ for name, h in SHAPES.items():
 			continue
 		onRing = np.linalg.norm(centres, axis=1) > 0
 		scale = radii[onRing] / halfThickness(np.array(h), centres[onRing])
-		check(np.ptp(scale) < 1e-12 and 0.7 <= scale[0] <= 1.0 + 1e-12, label + 'ring radii are not one scale in [0.7, 1] of the local half-thickness: %s' % scale)
+		check(
+		        np.ptp(scale) < 1e-12 and 0.7 <= scale[0] <= 1.0 + 1e-12,
+		        label + 'ring radii are not one scale in [0.7, 1] of the local half-thickness: %s' % scale
+		)
 		rimGap = rimDistance(np.array(h), centres[onRing]) - (np.linalg.norm(centres[onRing], axis=1) + radii[onRing])
 		check(np.abs(rimGap).min() < 1e-12 * max(h), label + 'no ring member reaches the rim: gap %g' % np.abs(rimGap).min())
 
@@ -94,18 +97,32 @@ h = np.array((2.0, 1.0, 1.0))
 radius = 2.0**(1 / 3)  # volume-equivalent: (abc)^(1/3)
 error = multisphereShapeError(h, 1, volumeGrid=100, surfaceGrid=(16, 32))
 check(error['volumePrecision'] < 1e-3, 'volume quadrature precision %g' % error['volumePrecision'])
-check(abs(error['volumeError']) <= 1.01 * error['volumePrecision'], 'volume error of the volume-equivalent sphere %g beyond the stated precision %g' %
-      (error['volumeError'], error['volumePrecision']))  # the quadrature errors of a sphere and an ellipsoid are equal (affine map)
+check(
+        abs(error['volumeError']) <= 1.01 * error['volumePrecision'],
+        'volume error of the volume-equivalent sphere %g beyond the stated precision %g' % (error['volumeError'], error['volumePrecision'])
+)  # the quadrature errors of a sphere and an ellipsoid are equal (affine map)
 check(abs(error['ellipsoidToClump'] - max(h.max() - radius, radius - h.min())) < 1e-8, 'ellipsoid-to-sphere distance %g' % error['ellipsoidToClump'])
 for name in ('prolate x', 'oblate', 'triaxial'):
 	previous = None
 	for n in (3, 9, 17):
 		error = multisphereShapeError(SHAPES[name], n, volumeGrid=100, surfaceGrid=(16, 32))
-		print('%-10s N=%2d volume error %+.4f, Hausdorff %.4f c, aspect ratio %.3f' % (name, n, error['volumeError'], error['hausdorff'], error['aspectRatio']))
-		check(error['volumeError'] <= 2e-3, '%s N=%d: clump volume above the ellipsoid\'s (members inscribed or rings scaled to at most its volume)' % (name, n))
+		print(
+		        '%-10s N=%2d volume error %+.4f, Hausdorff %.4f c, aspect ratio %.3f' %
+		        (name, n, error['volumeError'], error['hausdorff'], error['aspectRatio'])
+		)
+		check(
+		        error['volumeError'] <= 2e-3,
+		        '%s N=%d: clump volume above the ellipsoid\'s (members inscribed or rings scaled to at most its volume)' % (name, n)
+		)
 		if previous is not None:
-			check(error['hausdorff'] < previous['hausdorff'], '%s: Hausdorff distance not decreasing from N=%d to %d' % (name, previous['nSpheres'], n))
-			check(abs(error['volumeError']) < abs(previous['volumeError']), '%s: volume error not decreasing from N=%d to %d' % (name, previous['nSpheres'], n))
+			check(
+			        error['hausdorff'] < previous['hausdorff'],
+			        '%s: Hausdorff distance not decreasing from N=%d to %d' % (name, previous['nSpheres'], n)
+			)
+			check(
+			        abs(error['volumeError']) < abs(previous['volumeError']),
+			        '%s: volume error not decreasing from N=%d to %d' % (name, previous['nSpheres'], n)
+			)
 		previous = error
 	check(np.isclose(error['aspectRatio'], error['ellipsoidAspectRatio'], rtol=1e-12), '%s N=17: aspect ratio %g' % (name, error['aspectRatio']))
 print('checkMultisphereGeometry: passed')

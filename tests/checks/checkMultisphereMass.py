@@ -97,8 +97,10 @@ check(O.interactions.countReal() == 0, 'the clumps must fly freely, found %d con
 for clumpId, h, ori, center in clumps:
 	state = O.bodies[clumpId].state
 	check(abs(state.mass / ellipsoidMass(h) - 1) < 1e-9, 'clump %d mass changed in flight' % clumpId)
-	check(np.allclose(np.sort(np.array(state.inertia)), np.sort(np.diag(ellipsoidGlobalInertia(h, Quaternion.Identity))), rtol=1e-9, atol=0),
-	      'clump %d principal inertia changed in flight: %s' % (clumpId, state.inertia))
+	check(
+	        np.allclose(np.sort(np.array(state.inertia)), np.sort(np.diag(ellipsoidGlobalInertia(h, Quaternion.Identity))), rtol=1e-9, atol=0),
+	        'clump %d principal inertia changed in flight: %s' % (clumpId, state.inertia)
+	)
 	check(state.ori != initialOri[clumpId], 'clump %d did not rotate' % clumpId)
 	L = clumpGlobalInertia(state) @ np.array(state.angVel)
 	mismatch = np.linalg.norm(L - np.array(state.angMom)) / state.angMom.norm()

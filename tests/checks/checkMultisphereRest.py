@@ -69,12 +69,17 @@ def _msRestCheck():
 	s = O.bodies[se].state
 	seAxis = np.array(s.ori * Vector3(1, 0, 0))
 	seZ, seRest = s.pos[2], (s.vel.norm(), s.angVel.norm())
-	print("checkMultisphereRest: super-ellipsoid after 1.5 s: z = %.7f (c - delta_se = %.7f), long axis %s (z-component %.2g, heading %.1f deg), |v| = %.2g, |w| = %.2g" %
-	      (seZ, c - deltaSe, np.round(seAxis, 4), abs(seAxis[2]), math.degrees(math.atan2(seAxis[1], seAxis[0])), seRest[0], seRest[1]))
+	print(
+	        "checkMultisphereRest: super-ellipsoid after 1.5 s: z = %.7f (c - delta_se = %.7f), long axis %s (z-component %.2g, heading %.1f deg), |v| = %.2g, |w| = %.2g"
+	        % (seZ, c - deltaSe, np.round(seAxis, 4), abs(seAxis[2]), math.degrees(math.atan2(seAxis[1], seAxis[0])), seRest[0], seRest[1])
+	)
 	check(seRest[0] < 1e-4 and seRest[1] < 1e-2, "super-ellipsoid not at rest after 1.5 s: |v| = %g, |w| = %g" % seRest)
 	check(abs(seAxis[2]) < tiltBound, "super-ellipsoid not lying on its long side, long axis z-component %g (bound %g)" % (seAxis[2], tiltBound))
 	seLowest = math.sqrt(c * c * (1 - seAxis[2]**2) + a * a * seAxis[2]**2)  # the tilted ellipsoid's lowest point
-	check(abs(seZ - (seLowest - deltaSe)) < 0.05 * deltaSe, "super-ellipsoid centre height %.8g, lowest point - delta_se = %.8g" % (seZ, seLowest - deltaSe))
+	check(
+	        abs(seZ - (seLowest - deltaSe)) < 0.05 * deltaSe,
+	        "super-ellipsoid centre height %.8g, lowest point - delta_se = %.8g" % (seZ, seLowest - deltaSe)
+	)
 
 	# (a) the clumps
 	duration, window, every = 10.0, 2.0, 20
@@ -87,8 +92,10 @@ def _msRestCheck():
 		members = sorted(O.bodies[clump].shape.members.keys())
 		radii = np.array([O.bodies[i].shape.radius for i in members])
 		central = members[int(np.argmax(radii))]
-		check(abs(radii.max() - c) < 1e-12 * c and abs((O.bodies[central].state.pos - s.pos).norm()) < 1e-12,
-		      "N = %d: no member of radius c at the clump's centre (radii %s)" % (N, radii))
+		check(
+		        abs(radii.max() - c) < 1e-12 * c and abs((O.bodies[central].state.pos - s.pos).norm()) < 1e-12,
+		        "N = %d: no member of radius c at the clump's centre (radii %s)" % (N, radii)
+		)
 		# geometric tilt bound: member j (distance x_j from the centre along the axis, radius r_j) reaches the wall
 		# while the central member (radius c) does when x_j sin(theta) + r_j cos(theta) = c; overlaps (<= delta) allowed
 		bounds = []
@@ -123,36 +130,61 @@ def _msRestCheck():
 		axisEnd = np.array(s.ori * Vector3(1, 0, 0))  # clump-local x is the long axis (lowest moment)
 		zEnd = s.pos[2]
 		where = "clump N = %d" % N
-		print("checkMultisphereRest: %s (volume error %.1f %%, Hausdorff %.3f c, clump-to-ellipsoid %.3f c): over t = %g..%g s z in [%.7f, %.7f], "
-		      "single contact (central member) in %d of %d samples at z = %.7f (c - delta_sphere = %.7f, delta_sphere = %.3g), other members touching %s; "
-		      "long axis |z-component| <= %.4f (geometric bound %.4f); residual motion: |v| = %.2g m/s, |w| = %.2g rad/s, "
-		      "Ek %.3g J at %g s -> %.3g J at %g s; |v_z|: median %.2g, max %.2g m/s (impacts of the neighbours)" %
-		      (where, 100 * shapeError['volumeError'], shapeError['hausdorff'], shapeError['clumpToEllipsoid'], duration - window, duration, zs.min(), zs.max(),
-		       len(single), len(samples), single.mean() if len(single) else float('nan'), c - deltaSphere, deltaSphere, others, tilts.max(), tiltBound,
-		       s.vel.norm(), s.angVel.norm(), energyHalf, duration / 2, energyEnd, duration, np.median([x[3] for x in samples]), max(x[3] for x in samples)))
+		print(
+		        "checkMultisphereRest: %s (volume error %.1f %%, Hausdorff %.3f c, clump-to-ellipsoid %.3f c): over t = %g..%g s z in [%.7f, %.7f], "
+		        "single contact (central member) in %d of %d samples at z = %.7f (c - delta_sphere = %.7f, delta_sphere = %.3g), other members touching %s; "
+		        "long axis |z-component| <= %.4f (geometric bound %.4f); residual motion: |v| = %.2g m/s, |w| = %.2g rad/s, "
+		        "Ek %.3g J at %g s -> %.3g J at %g s; |v_z|: median %.2g, max %.2g m/s (impacts of the neighbours)" % (
+		                where, 100 * shapeError['volumeError'], shapeError['hausdorff'], shapeError['clumpToEllipsoid'], duration - window, duration,
+		                zs.min(), zs.max(), len(single), len(samples), single.mean() if len(single) else float('nan'), c - deltaSphere, deltaSphere,
+		                others, tilts.max(), tiltBound, s.vel.norm(), s.angVel.norm(), energyHalf, duration / 2, energyEnd, duration,
+		                np.median([x[3] for x in samples]), max(x[3] for x in samples)
+		        )
+		)
 		check(all(central in x[2] for x in samples), "%s: the central member left the wall (not lying on its side)" % where)
 		check(tilts.max() <= tiltBound, "%s: long axis tilted beyond the geometric bound: z-component %g > %g" % (where, tilts.max(), tiltBound))
 		check(abs(zEnd - c) <= deltaSphere + shapeError['clumpToEllipsoid'] * c, "%s: centre height %.8g, c = %g" % (where, zEnd, c))
-		check(zs.min() >= c - 1.05 * deltaSphere and zs.max() <= c, "%s: centre height in [%.8g, %.8g], expected within [c - delta_sphere, c] = [%.8g, %g]" %
-		      (where, zs.min(), zs.max(), c - deltaSphere, c))
-		check(len(single) > len(samples) // 2, "%s: the central member alone carries the clump in only %d of %d samples" % (where, len(single), len(samples)))
-		check(np.abs(single - (c - deltaSphere)).max() < 0.02 * deltaSphere,
-		      "%s: centre height on the central member alone %.8g..%.8g, c - delta_sphere = %.8g" % (where, single.min(), single.max(), c - deltaSphere))
-		check(np.median([x[3] for x in samples]) < 1e-8, "%s: not at rest vertically, median |v_z| %g m/s" % (where, np.median([x[3] for x in samples])))
+		check(
+		        zs.min() >= c - 1.05 * deltaSphere and zs.max() <= c,
+		        "%s: centre height in [%.8g, %.8g], expected within [c - delta_sphere, c] = [%.8g, %g]" %
+		        (where, zs.min(), zs.max(), c - deltaSphere, c)
+		)
+		check(
+		        len(single) > len(samples) // 2,
+		        "%s: the central member alone carries the clump in only %d of %d samples" % (where, len(single), len(samples))
+		)
+		check(
+		        np.abs(single - (c - deltaSphere)).max() < 0.02 * deltaSphere,
+		        "%s: centre height on the central member alone %.8g..%.8g, c - delta_sphere = %.8g" %
+		        (where, single.min(), single.max(), c - deltaSphere)
+		)
+		check(
+		        np.median([x[3] for x in samples]) < 1e-8,
+		        "%s: not at rest vertically, median |v_z| %g m/s" % (where, np.median([x[3] for x in samples]))
+		)
 		atRest = energyEnd < 1e-12 * mass * g * c
-		check(atRest or energyEnd < 0.5 * energyHalf, "%s: the rocking does not decay: Ek %g J at %g s, %g J at %g s" % (where, energyHalf, duration / 2, energyEnd, duration))
+		check(
+		        atRest or energyEnd < 0.5 * energyHalf,
+		        "%s: the rocking does not decay: Ek %g J at %g s, %g J at %g s" % (where, energyHalf, duration / 2, energyEnd, duration)
+		)
 
 		# (b) against the super-ellipsoid
 		tolerance = shapeError['hausdorff'] * c + deltaSe + deltaSphere
 		angle = math.degrees(math.acos(min(1.0, abs(float(np.dot(axisEnd, seAxis))))))
 		predicted = seLowest - c + deltaSphere - deltaSe
-		print("checkMultisphereRest: %s vs super-ellipsoid: rest heights %.7f vs %.7f, difference %.3g (tolerance Hausdorff c + overlaps = %.3g; "
-		      "on the central member alone %.3g, Hertz prediction delta_sphere - delta_se = %.3g); clump long axis %s (heading %.1f deg), %.1f deg from the "
-		      "super-ellipsoid's (%.1f deg)" % (where, zEnd, seZ, seZ - zEnd, tolerance, seZ - single.mean(), predicted, np.round(axisEnd, 4),
-		                                        math.degrees(math.atan2(axisEnd[1], axisEnd[0])), angle, math.degrees(math.atan2(seAxis[1], seAxis[0]))))
+		print(
+		        "checkMultisphereRest: %s vs super-ellipsoid: rest heights %.7f vs %.7f, difference %.3g (tolerance Hausdorff c + overlaps = %.3g; "
+		        "on the central member alone %.3g, Hertz prediction delta_sphere - delta_se = %.3g); clump long axis %s (heading %.1f deg), %.1f deg from the "
+		        "super-ellipsoid's (%.1f deg)" % (
+		                where, zEnd, seZ, seZ - zEnd, tolerance, seZ - single.mean(), predicted, np.round(axisEnd, 4),
+		                math.degrees(math.atan2(axisEnd[1], axisEnd[0])), angle, math.degrees(math.atan2(seAxis[1], seAxis[0]))
+		        )
+		)
 		check(abs(seZ - zEnd) <= tolerance, "%s: rest height %.8g, super-ellipsoid %.8g, tolerance %.3g" % (where, zEnd, seZ, tolerance))
-		check(abs((seZ - single.mean()) - predicted) < 0.05 * (deltaSe + deltaSphere),
-		      "%s: height difference to the super-ellipsoid %.4g, Hertz prediction %.4g" % (where, seZ - single.mean(), predicted))
+		check(
+		        abs((seZ - single.mean()) - predicted) < 0.05 * (deltaSe + deltaSphere),
+		        "%s: height difference to the super-ellipsoid %.4g, Hertz prediction %.4g" % (where, seZ - single.mean(), predicted)
+		)
 
 	# (c) rollingFriction acts on clump contacts too
 	mat = scene(0.0)
@@ -161,9 +193,14 @@ def _msRestCheck():
 	runFor(2.0)
 	s = O.bodies[clump].state
 	gaps = ((s.pos - state2s[0]).norm() / c, (s.vel - state2s[1]).norm(), rotationAngle(s.ori.conjugate() * state2s[2]), (s.angVel - state2s[3]).norm())
-	print("checkMultisphereRest: clump N = 9 after 2 s with rollingFriction 0 vs 0.05: |dx|/c = %.2g, |dv| = %.2g, rotation %.2g rad, |dw| = %.2g; "
-	      "|w| %.3g rad/s without, %.3g with" % (gaps + (s.angVel.norm(), state2s[3].norm())))
-	check(s.angVel.norm() > 100 * state2s[3].norm(), "rollingFriction does not act on the clump: |w| after 2 s %g without it, %g with it" % (s.angVel.norm(), state2s[3].norm()))
+	print(
+	        "checkMultisphereRest: clump N = 9 after 2 s with rollingFriction 0 vs 0.05: |dx|/c = %.2g, |dv| = %.2g, rotation %.2g rad, |dw| = %.2g; "
+	        "|w| %.3g rad/s without, %.3g with" % (gaps + (s.angVel.norm(), state2s[3].norm()))
+	)
+	check(
+	        s.angVel.norm() > 100 * state2s[3].norm(),
+	        "rollingFriction does not act on the clump: |w| after 2 s %g without it, %g with it" % (s.angVel.norm(), state2s[3].norm())
+	)
 
 
 try:

@@ -31,7 +31,6 @@ the runs measured; a broken fit or surface detection differs by far more."""
 TORQUE_BALANCE = 0.1
 """Largest relative difference between the driving torque and the weight's moment."""
 
-
 BAD_INPUT = {
         'fill': (['--fill', '1.2'], 'fill'),
         'narrow': (['--drum-diameter', '0.04'], 'less than 5 particle lengths'),
@@ -62,22 +61,38 @@ def _halvesAndAllowedDrift(folder, name):
 def _drumCheck():
 	folder = tempfile.mkdtemp(prefix='checkScenarioDrum')
 	checkRefused(DRUM, BAD_INPUT, folder)
-	results = runScenarioJobs(DRUM, {name: (REDUCED + ['--aspect', aspect, '--out', name], {}) for name, aspect in (('spheres', '1'), ('prolate', '2'))}, folder)
+	results = runScenarioJobs(
+	        DRUM, {name: (REDUCED + ['--aspect', aspect, '--out', name], {}) for name, aspect in (('spheres', '1'), ('prolate', '2'))}, folder
+	)
 	measured = {name: result['measured'] for name, result in results.items()}
 	for name, m in measured.items():
 		startup = _startupAngles(folder, name)
-		print("checkScenarioDrum: %-7s angle %.2f deg (halves %.2f, %.2f; centroid %.2f; std %.2f), torque %.4g N m (weight %.4g), start-up %.2f s from %.1f deg" %
-		      (name, m['angleOfRepose'], m['angleHalves'][0], m['angleHalves'][1], m['angleFromCentroid'], m['angleStd'], m['torque'], m['torqueFromWeight'],
-		       m['startupTime'], startup[0]))
+		print(
+		        "checkScenarioDrum: %-7s angle %.2f deg (halves %.2f, %.2f; centroid %.2f; std %.2f), torque %.4g N m (weight %.4g), start-up %.2f s from %.1f deg"
+		        % (
+		                name, m['angleOfRepose'], m['angleHalves'][0], m['angleHalves'][1], m['angleFromCentroid'], m['angleStd'], m['torque'],
+		                m['torqueFromWeight'], m['startupTime'], startup[0]
+		        )
+		)
 		check(m['steady'], "%s: no steady state within the start-up limit" % name)
-		check(abs(startup[0]) < 0.5 * m['angleOfRepose'], "%s: the first start-up (centroid) angle %.1f deg is not that of a still bed" % (name, startup[0]))
+		check(
+		        abs(startup[0]) < 0.5 * m['angleOfRepose'],
+		        "%s: the first start-up (centroid) angle %.1f deg is not that of a still bed" % (name, startup[0])
+		)
 		halves, allowed = _halvesAndAllowedDrift(folder, name)
-		check(abs(halves[0] - halves[1]) < allowed, "%s: the bed angle drifts between the halves of the measurement: %.2f, %.2f deg (allowed difference %.2f)" %
-		      (name, halves[0], halves[1], allowed))
-		check(abs(m['torque'] / m['torqueFromWeight'] - 1) < TORQUE_BALANCE, "%s: torque %.4g N m does not balance the weight's moment %.4g N m" %
-		      (name, m['torque'], m['torqueFromWeight']))
-		check(abs(m['angleOfRepose'] - m['angleFromCentroid']) < ANGLE_METHODS, "%s: fitted %.2f and centroid %.2f angles disagree" %
-		      (name, m['angleOfRepose'], m['angleFromCentroid']))
+		check(
+		        abs(halves[0] - halves[1]) < allowed,
+		        "%s: the bed angle drifts between the halves of the measurement: %.2f, %.2f deg (allowed difference %.2f)" %
+		        (name, halves[0], halves[1], allowed)
+		)
+		check(
+		        abs(m['torque'] / m['torqueFromWeight'] - 1) < TORQUE_BALANCE,
+		        "%s: torque %.4g N m does not balance the weight's moment %.4g N m" % (name, m['torque'], m['torqueFromWeight'])
+		)
+		check(
+		        abs(m['angleOfRepose'] - m['angleFromCentroid']) < ANGLE_METHODS,
+		        "%s: fitted %.2f and centroid %.2f angles disagree" % (name, m['angleOfRepose'], m['angleFromCentroid'])
+		)
 	gain = measured['prolate']['angleOfRepose'] - measured['spheres']['angleOfRepose']
 	print("checkScenarioDrum: aspect 2 - spheres = %.2f deg" % gain)
 	check(gain > ANGLE_GAIN, "the aspect-2 angle exceeds the spheres' by %.2f deg only (expected > %g)" % (gain, ANGLE_GAIN))

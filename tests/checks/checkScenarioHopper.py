@@ -26,7 +26,6 @@ RATE_STEADY = 0.35
 BEVERLOO_BAND = (0.7, 1.45)
 """Accepted range of dischargeRate / beverlooRate for spheres: the correlation's own spread and the seed scatter above."""
 
-
 BAD_INPUT = {
         'orifice': (['--orifice', '0.01'], "not wider than the particles' length"),
         'ledge': (['--hopper-width', '0.055'], 'no bottom ledge'),
@@ -48,10 +47,14 @@ def _hopperCheck():
 	folder = tempfile.mkdtemp(prefix='checkScenarioHopper')
 	checkRefused(HOPPER, BAD_INPUT, folder)
 	m = runScenarioJobs(HOPPER, {'spheres': (REDUCED + ['--out', 'spheres'], {})}, folder)['spheres']['measured']
-	print("checkScenarioHopper: rate %.4g kg/s (halves %.4g, %.4g), Beverloo %.4g kg/s, ratio %.3f, rho_b %.1f kg/m^3" %
-	      (m['dischargeRate'], m['rateHalves'][0], m['rateHalves'][1], m['beverlooRate'], m['rateRatio'], m['bulkDensity']))
-	print("checkScenarioHopper: initial %.6g kg = discharged %.6g + retained %.6g (balance %.2g), escaped %d, end: %s" %
-	      (m['initialMass'], m['dischargedMass'], m['retainedMass'], m['massBalance'], m['escaped'], m['endReason']))
+	print(
+	        "checkScenarioHopper: rate %.4g kg/s (halves %.4g, %.4g), Beverloo %.4g kg/s, ratio %.3f, rho_b %.1f kg/m^3" %
+	        (m['dischargeRate'], m['rateHalves'][0], m['rateHalves'][1], m['beverlooRate'], m['rateRatio'], m['bulkDensity'])
+	)
+	print(
+	        "checkScenarioHopper: initial %.6g kg = discharged %.6g + retained %.6g (balance %.2g), escaped %d, end: %s" %
+	        (m['initialMass'], m['dischargedMass'], m['retainedMass'], m['massBalance'], m['escaped'], m['endReason'])
+	)
 	check(abs(m['massBalance']) < 1e-12, "mass balance off by %.3g" % m['massBalance'])
 	check(m['escaped'] == 0, "%d particles left the box other than through the orifice" % m['escaped'])
 	check(m['endReason'] != 'maxTime', "the discharge did not end within the time limit")

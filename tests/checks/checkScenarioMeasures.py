@@ -32,8 +32,10 @@ def _measuresCheck():
 		reference = np.array([Vector3(*(R.T @ d)).dot(body.shape.supportPoint(Vector3(*(R.T @ d)))) for d in directions])
 		measured = np.array([supportExtent(body, d) for d in directions])
 		worst = float(np.max(np.abs(measured / reference - 1)))
-		print("checkScenarioMeasures: indices %s: %d of %d points classified unlike insideOutside, %d inside; support extents within %.2g" %
-		      (indices, mismatches, int(clear.sum()), int(np.sum(F < 0)), worst))
+		print(
+		        "checkScenarioMeasures: indices %s: %d of %d points classified unlike insideOutside, %d inside; support extents within %.2g" %
+		        (indices, mismatches, int(clear.sum()), int(np.sum(F < 0)), worst)
+		)
 		check(mismatches == 0, "indices %s: insideParticle disagrees with insideOutside at %d points" % (indices, mismatches))
 		check(worst < 1e-12, "indices %s: supportExtent departs from the shape's support function by %g" % (indices, worst))
 

@@ -32,11 +32,17 @@ def _modelsCheck():
 	results = runScenarioJobs(PACKING, {name: (BED + arguments + ['--out', name], {}) for name, arguments in MODELS.items()}, folder)
 	measured = {name: result['measured'] for name, result in results.items()}
 	for name, m in measured.items():
-		solid = ("  solid fraction %.4f (central %.4f, clump/ellipsoid volume %.3f)" %
-		         (m['solidFraction'], m['solidFractionCentral'], m['solidFraction'] / m['packingFraction']) if 'solidFraction' in m else '')
-		print("checkScenarioModels: %-3s phi_bed = %.4f  phi_central = %.4f  Z = %.2f  Z_central = %.2f  S = %.3f  settled %s at %.3f s, %d steps, %.1f s%s" %
-		      (name, m['packingFraction'], m['packingFractionCentral'], m['coordinationNumber'], m['coordinationNumberCentral'], m['orderParameter'], m['settled'],
-		       m['settleTime'], results[name]['steps'], results[name]['wallTime'], solid))
+		solid = (
+		        "  solid fraction %.4f (central %.4f, clump/ellipsoid volume %.3f)" %
+		        (m['solidFraction'], m['solidFractionCentral'], m['solidFraction'] / m['packingFraction']) if 'solidFraction' in m else ''
+		)
+		print(
+		        "checkScenarioModels: %-3s phi_bed = %.4f  phi_central = %.4f  Z = %.2f  Z_central = %.2f  S = %.3f  settled %s at %.3f s, %d steps, %.1f s%s"
+		        % (
+		                name, m['packingFraction'], m['packingFractionCentral'], m['coordinationNumber'], m['coordinationNumberCentral'],
+		                m['orderParameter'], m['settled'], m['settleTime'], results[name]['steps'], results[name]['wallTime'], solid
+		        )
+		)
 		check(m['settled'], "the %s bed did not settle within the time limit" % name)
 		check(m['escaped'] == 0, "%d %s particles left the container" % (m['escaped'], name))
 	se, ms9, ms3 = measured['se'], measured['ms9'], measured['ms3']
@@ -44,8 +50,10 @@ def _modelsCheck():
 		print("checkScenarioModels: %-22s ms9 - se = %+.4f (tolerance %g), ms3 - se = %+.4f" % (key, ms9[key] - se[key], tolerance, ms3[key] - se[key]))
 		check(abs(ms9[key] - se[key]) <= tolerance, "%s of ms9 (%.4f) and se (%.4f) differ by more than %g" % (key, ms9[key], se[key], tolerance))
 	for key in ('packingFraction', 'packingFractionCentral'):
-		check(abs(ms3[key] - se[key]) > abs(ms9[key] - se[key]) + MARGIN_N3,
-		      "%s: ms3 (%.4f) is not clearly further from se (%.4f) than ms9 (%.4f)" % (key, ms3[key], se[key], ms9[key]))
+		check(
+		        abs(ms3[key] - se[key]) > abs(ms9[key] - se[key]) + MARGIN_N3,
+		        "%s: ms3 (%.4f) is not clearly further from se (%.4f) than ms9 (%.4f)" % (key, ms3[key], se[key], ms9[key])
+		)
 
 
 _modelsCheck()

@@ -30,8 +30,13 @@ def _tinyJobs(folder):
 		handle.write(' '.join(list(TINY) + ['out']) + '\n' + ' '.join([str(v) for v in TINY.values()] + ["'batch'"]) + '\n')
 	flags = {'maxTime': '--max-time', 'wallLayer': '--wall-layer'}
 	arguments = [x for name, value in TINY.items() for x in (flags.get(name, '--' + name), str(value).strip("'"))]
-	return {'options': (arguments + ['--out', 'options'], {}), 'batch': ([], {'YADE_BATCH': table + ':2'}),
-	        'empty': (arguments + ['--wall-layer', '3', '--out', 'empty'], {})}
+	return {
+	        'options': (arguments + ['--out', 'options'], {}),
+	        'batch': ([], {
+	                'YADE_BATCH': table + ':2'
+	        }),
+	        'empty': (arguments + ['--wall-layer', '3', '--out', 'empty'], {})
+	}
 
 
 def _packingCheck():
@@ -40,30 +45,48 @@ def _packingCheck():
 	jobs.update(_tinyJobs(folder))
 	results = runScenarioJobs(PACKING, jobs, folder)
 	spheres, prolate = results['spheres']['measured'], results['prolate']['measured']
-	print("checkScenarioPacking: spheres  phi_central = %.4f  phi_bed = %.4f  Z = %.2f  settled %s at %.3f s" %
-	      (spheres['packingFractionCentral'], spheres['packingFraction'], spheres['coordinationNumber'], spheres['settled'], spheres['settleTime']))
-	print("checkScenarioPacking: prolate  phi_central = %.4f  phi_bed = %.4f  Z = %.2f  S = %.3f  settled %s at %.3f s" %
-	      (prolate['packingFractionCentral'], prolate['packingFraction'], prolate['coordinationNumber'], prolate['orderParameter'], prolate['settled'], prolate['settleTime']))
+	print(
+	        "checkScenarioPacking: spheres  phi_central = %.4f  phi_bed = %.4f  Z = %.2f  settled %s at %.3f s" %
+	        (spheres['packingFractionCentral'], spheres['packingFraction'], spheres['coordinationNumber'], spheres['settled'], spheres['settleTime'])
+	)
+	print(
+	        "checkScenarioPacking: prolate  phi_central = %.4f  phi_bed = %.4f  Z = %.2f  S = %.3f  settled %s at %.3f s" % (
+	                prolate['packingFractionCentral'], prolate['packingFraction'], prolate['coordinationNumber'], prolate['orderParameter'],
+	                prolate['settled'], prolate['settleTime']
+	        )
+	)
 	for name in ('spheres', 'prolate'):
 		measured = results[name]['measured']
 		check(measured['settled'], "the %s bed did not settle within the time limit" % name)
 		check(measured['escaped'] == 0, "%d %s particles left the container" % (measured['escaped'], name))
-	check(BAND[0] <= spheres['packingFractionCentral'] <= BAND[1],
-	      "sphere-limit central packing fraction %.4f outside the random-packing band %s" % (spheres['packingFractionCentral'], BAND))
-	check(prolate['packingFractionCentral'] > spheres['packingFractionCentral'],
-	      "prolate (aspect 1.75) packs no denser than spheres: %.4f <= %.4f" % (prolate['packingFractionCentral'], spheres['packingFractionCentral']))
+	check(
+	        BAND[0] <= spheres['packingFractionCentral'] <= BAND[1],
+	        "sphere-limit central packing fraction %.4f outside the random-packing band %s" % (spheres['packingFractionCentral'], BAND)
+	)
+	check(
+	        prolate['packingFractionCentral'] > spheres['packingFractionCentral'],
+	        "prolate (aspect 1.75) packs no denser than spheres: %.4f <= %.4f" % (prolate['packingFractionCentral'], spheres['packingFractionCentral'])
+	)
 	options, batch = results['options'], results['batch']
 	check(batch['inputs']['out'] == 'batch' and options['inputs']['out'] == 'options', "the runs did not write where asked")
 	same = lambda run: json.dumps({'inputs': dict(run['inputs'], out=None), 'measured': run['measured'], 'steps': run['steps']}, sort_keys=True)
 	check(same(options) == same(batch), "the yade-batch path differs from the option path:\n%s\n%s" % (same(options), same(batch)))
-	print("checkScenarioPacking: the yade-batch path reproduces the option path (%d steps, phi_bed = %.4f)" % (batch['steps'], batch['measured']['packingFraction']))
+	print(
+	        "checkScenarioPacking: the yade-batch path reproduces the option path (%d steps, phi_bed = %.4f)" %
+	        (batch['steps'], batch['measured']['packingFraction'])
+	)
 	empty = results['empty']['measured']
 	for key in ('packingFractionCentral', 'coordinationNumberCentral', 'solidFractionCentral'):
-		check(empty[key] is None and 'central region' in empty.get('undefined', {}).get(key, ''), "empty central region: %s = %r, reason %r" %
-		      (key, empty[key], empty.get('undefined', {}).get(key)))
+		check(
+		        empty[key] is None and 'central region' in empty.get('undefined', {}).get(key, ''),
+		        "empty central region: %s = %r, reason %r" % (key, empty[key], empty.get('undefined', {}).get(key))
+		)
 	with open(os.path.join(folder, 'empty.log')) as handle:
 		printed = handle.read().split('packing result')[-1]  # the summary (progress lines may show nan)
-	check('null (the central region is empty' in printed and ' nan' not in printed, "the summary does not state why the central values are missing:\n%s" % printed[-800:])
+	check(
+	        'null (the central region is empty' in printed and ' nan' not in printed,
+	        "the summary does not state why the central values are missing:\n%s" % printed[-800:]
+	)
 	print("checkScenarioPacking: an empty central region gives null with its reason: %s" % empty['undefined']['packingFractionCentral'])
 
 

@@ -77,16 +77,20 @@ def _vtkCheck():
 			exact = 4.0 / 3.0 * math.pi * radius**3
 		else:
 			exact = body.shape.volume()
-		print("checkScenarioVtk: particle %d: %d polygons, %d edges not shared by exactly two, volume %.6g vs %.6g (%+.2f %%)" %
-		      (particle, len(mesh), open_, volume, exact, 100 * (volume / exact - 1)))
+		print(
+		        "checkScenarioVtk: particle %d: %d polygons, %d edges not shared by exactly two, volume %.6g vs %.6g (%+.2f %%)" %
+		        (particle, len(mesh), open_, volume, exact, 100 * (volume / exact - 1))
+		)
 		check(open_ == 0, "particle %d: %d open or over-shared edges" % (particle, open_))
 		check(volume > 0 and abs(volume / exact - 1) < 0.01, "particle %d: enclosed volume %g, exact %g" % (particle, volume, exact))
 	first = cells['particle'] == ellipsoid
 	check(np.allclose(cells['velocity'][first], [1, 2, 3]), "velocity field of particle %d: %s" % (ellipsoid, cells['velocity'][first][0]))
 	check(np.allclose(cells['halfLengths'][first], [0.02, 0.012, 0.008]), "halfLengths field: %s" % cells['halfLengths'][first][0])
 	axis = np.array(O.bodies[blocky].state.ori * Vector3(1, 0, 0))
-	check(np.allclose(cells['axis'][cells['particle'] == blocky], axis) and np.allclose(cells['shapeIndices'][cells['particle'] == blocky], [4, 3, 0]),
-	      "axis / shapeIndices fields of the blocky particle")
+	check(
+	        np.allclose(cells['axis'][cells['particle'] == blocky], axis) and np.allclose(cells['shapeIndices'][cells['particle'] == blocky], [4, 3, 0]),
+	        "axis / shapeIndices fields of the blocky particle"
+	)
 
 
 def _components(polygons, nPoints):
@@ -127,8 +131,10 @@ def _vtkReaderCheck():
 	reader.Update()
 	mesh = reader.GetOutput()
 	points, polygons, cells = _readVtk(particlesPath)
-	check(mesh.GetNumberOfPolys() == len(polygons) and mesh.GetNumberOfPoints() == len(points), "VTK reads %d polygons, %d points; written %d, %d" %
-	      (mesh.GetNumberOfPolys(), mesh.GetNumberOfPoints(), len(polygons), len(points)))
+	check(
+	        mesh.GetNumberOfPolys() == len(polygons) and mesh.GetNumberOfPoints() == len(points),
+	        "VTK reads %d polygons, %d points; written %d, %d" % (mesh.GetNumberOfPolys(), mesh.GetNumberOfPoints(), len(polygons), len(points))
+	)
 	for name in ('particle', 'halfLengths', 'shapeIndices', 'velocity', 'angularVelocity', 'axis'):
 		check(mesh.GetCellData().GetArray(name) is not None, "VTK finds no cell array %r" % name)
 	edges = vtk.vtkFeatureEdges()
@@ -144,9 +150,12 @@ def _vtkReaderCheck():
 	mass = vtk.vtkMassProperties()
 	mass.SetInputData(triangles.GetOutput())
 	mass.Update()
-	exact = sum(O.bodies[i].shape.volume() for i in ids[:2]) + sum(4 / 3 * math.pi * O.bodies[m].shape.radius**3 for m in O.bodies[ids[2]].shape.members.keys())
-	print("checkScenarioVtk: VTK reader: %d polygons, %d boundary or non-manifold edges, volume %.6g vs %.6g (%+.2f %%)" %
-	      (mesh.GetNumberOfPolys(), edges.GetOutput().GetNumberOfLines(), mass.GetVolume(), exact, 100 * (mass.GetVolume() / exact - 1)))
+	exact = sum(O.bodies[i].shape.volume() for i in ids[:2]
+	           ) + sum(4 / 3 * math.pi * O.bodies[m].shape.radius**3 for m in O.bodies[ids[2]].shape.members.keys())
+	print(
+	        "checkScenarioVtk: VTK reader: %d polygons, %d boundary or non-manifold edges, volume %.6g vs %.6g (%+.2f %%)" %
+	        (mesh.GetNumberOfPolys(), edges.GetOutput().GetNumberOfLines(), mass.GetVolume(), exact, 100 * (mass.GetVolume() / exact - 1))
+	)
 	check(edges.GetOutput().GetNumberOfLines() == 0, "vtkFeatureEdges finds %d open or non-manifold edges" % edges.GetOutput().GetNumberOfLines())
 	check(abs(mass.GetVolume() / exact - 1) < 0.01, "vtkMassProperties volume %g, exact %g" % (mass.GetVolume(), exact))
 
@@ -157,8 +166,10 @@ def _vtkReaderCheck():
 	network = reader.GetOutput()
 	loaded = [i for i in O.interactions if i.isReal and i.phys.normalForce.norm() > 0]
 	print("checkScenarioVtk: contact network: %d lines, %d loaded interactions" % (network.GetNumberOfLines(), len(loaded)))
-	check(network.GetNumberOfLines() == len(loaded) >= 3, "contact lines %d, loaded interactions %d (>= 3: floor, the pair, the clump's middle member)" %
-	      (network.GetNumberOfLines(), len(loaded)))
+	check(
+	        network.GetNumberOfLines() == len(loaded) >= 3,
+	        "contact lines %d, loaded interactions %d (>= 3: floor, the pair, the clump's middle member)" % (network.GetNumberOfLines(), len(loaded))
+	)
 	forces = network.GetCellData().GetArray('normalForce')
 	written = sorted(round(np.linalg.norm(forces.GetTuple3(k)), 9) for k in range(network.GetNumberOfLines()))
 	expected = sorted(round(i.phys.normalForce.norm(), 9) for i in loaded)

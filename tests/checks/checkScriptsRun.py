@@ -29,7 +29,8 @@ def _run(command, folder, name):
 def _scriptsCheck():
 	folder = tempfile.mkdtemp(prefix='checkScriptsRun')
 	tiny = {
-	        'benchmark.py': ['--sizes', '60', '--models', 'se,ms3,sph', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '1'],
+	        'benchmark.py':
+	                ['--sizes', '60', '--models', 'se,ms3,sph', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '1'],
 	        'bench_contacts.py': ['--particles', '40', '--indices', '2', '--steps', '5', '--repeats', '1', '--fresh-repeats', '1'],
 	}
 	for script, arguments in tiny.items():
@@ -43,7 +44,12 @@ def _scriptsCheck():
 		check(len(figures) > 0, "%s wrote an empty JSON" % script)
 
 	packing = ['--particles', '30', '--max-time', '0.3', '--width', '4']
-	runScenarioJobs(scenarioScript('packing.py'), {'se': (packing + ['--out', 'se'], {}), 'ms3': (packing + ['--model', 'ms', '--spheres', '3', '--out', 'ms3'], {})}, folder)
+	runScenarioJobs(
+	        scenarioScript('packing.py'), {
+	                'se': (packing + ['--out', 'se'], {}),
+	                'ms3': (packing + ['--model', 'ms', '--spheres', '3', '--out', 'ms3'], {})
+	        }, folder
+	)
 	_run([sys.executable, scenarioScript('compare.py'), 'se', 'ms3', '--out', 'compare'], folder, 'compare')
 	for output in ('comparison.md', 'comparison.csv'):
 		path = os.path.join(folder, 'compare', output)
@@ -51,13 +57,19 @@ def _scriptsCheck():
 	table = _run([sys.executable, scenarioScript('multisphere_table.py')], folder, 'multisphere_table')
 	check(table.count('|') > 20, "multisphere_table.py printed no table:\n%s" % table)
 	print("checkScriptsRun: compare.py and multisphere_table.py ran")
-	study = [sys.executable, scenarioScript('study.py'), 'packing', '--preset', 'smoke', '--aspects', '2', '--seeds', '1', '2', '--jobs', '2', '--out', 'study']
+	study = [
+	        sys.executable,
+	        scenarioScript('study.py'), 'packing', '--preset', 'smoke', '--aspects', '2', '--seeds', '1', '2', '--jobs', '2', '--out', 'study'
+	]
 	_run(study, folder, 'study')
 	finished = glob.glob(os.path.join(folder, 'study', 'packing', '*', 'result.json'))
 	check(len(finished) == 4, "study.py: %d of the 4 smoke jobs wrote result.json" % len(finished))
 	with open(os.path.join(folder, 'study', 'packing', 'compare', 'study.md')) as handle:
 		tabulated = handle.read()
-	check('| 2 |' in tabulated and 'ms-3' in tabulated and '(2)' in tabulated, "study.md lacks the aspect-2 rows of se and ms-3 over 2 seeds:\n%s" % tabulated[:800])
+	check(
+	        '| 2 |' in tabulated and 'ms-3' in tabulated and '(2)' in tabulated,
+	        "study.md lacks the aspect-2 rows of se and ms-3 over 2 seeds:\n%s" % tabulated[:800]
+	)
 	left = _run(study + ['--list'], folder, 'study-list')
 	check('ar2-' not in left, "study.py lists finished jobs as pending:\n%s" % left)
 	print("checkScriptsRun: study.py ran 4 smoke jobs through yade-batch and resumes with none left")

@@ -39,8 +39,10 @@ def _seAabbCheck():
 			w *= 0.5 if (i // 11 in (0, 10) or i % 11 in (0, 10)) else 0.3  # shrink less when the best is on the border
 		return sign * val[i]
 
-	shapes = [((0.03, 0.02, 0.01), (3.0, 4.0)), ((0.02, 0.02, 0.02), (2.0, 2.0)), ((0.01, 0.03, 0.015), (2.0, 2.0)), ((0.025, 0.01, 0.02), (10.0, 10.0)),
-	          ((0.02, 0.015, 0.03), (2.5, 7.0)), ((0.04, 0.01, 0.01), (6.0, 2.0)), ((0.01, 0.01, 0.03), (9.0, 3.0)), ((0.02, 0.03, 0.01), (4.0, 10.0))]
+	shapes = [
+	        ((0.03, 0.02, 0.01), (3.0, 4.0)), ((0.02, 0.02, 0.02), (2.0, 2.0)), ((0.01, 0.03, 0.015), (2.0, 2.0)), ((0.025, 0.01, 0.02), (10.0, 10.0)),
+	        ((0.02, 0.015, 0.03), (2.5, 7.0)), ((0.04, 0.01, 0.01), (6.0, 2.0)), ((0.01, 0.01, 0.03), (9.0, 3.0)), ((0.02, 0.03, 0.01), (4.0, 10.0))
+	]
 	setup = []
 	for i, p in enumerate(shapes):
 		q = rng.normal(size=4)
@@ -73,9 +75,14 @@ def _seAabbCheck():
 				found = extreme(p, R, k, sign, start) + pos[k]
 				gap = abs(found - face) / half[k]
 				worstTouch = max(worstTouch, gap)
-				check(gap < 1e-6, "Aabb face %s%s of %s is %g half-size away from the surface's extreme %r" % ('+-' [sign < 0], 'xyz' [k], p, gap, found))
-	print("checkSuperellipsoidAabb: %d bodies: sampled surface points outside by <= %.2g half-size; faces touch the surface to %.2g half-size" %
-	      (len(setup), worstOut, worstTouch))
+				check(
+				        gap < 1e-6,
+				        "Aabb face %s%s of %s is %g half-size away from the surface's extreme %r" % ('+-'[sign < 0], 'xyz'[k], p, gap, found)
+				)
+	print(
+	        "checkSuperellipsoidAabb: %d bodies: sampled surface points outside by <= %.2g half-size; faces touch the surface to %.2g half-size" %
+	        (len(setup), worstOut, worstTouch)
+	)
 
 	# aabbEnlargeFactor: same centre, half-size scaled; a negative value (the default) means none.
 	for factor in (1.5, 1.0, -1.0):

@@ -22,7 +22,7 @@ def _seBadInputCheck():
 		except (ValueError, TypeError) as e:
 			msg = str(e)
 			for needle in needles:
-				options = needle if isinstance(needle, tuple) else (needle, )
+				options = needle if isinstance(needle, tuple) else (needle,)
 				if not any(o.lower() in msg.lower() for o in options):
 					failures.append("%s: message %r does not mention %s" % (what, msg, ' or '.join(repr(o) for o in options)))
 		except Exception as e:
@@ -39,28 +39,72 @@ def _seBadInputCheck():
 
 	# Half-lengths.
 	for hl, needle in [((0, 1, 1), '0'), ((1, -1, 1), '-1'), ((1, 1, -0.5), '-0.5'), ((nan, 1, 1), 'nan'), ((1, inf, 1), 'inf'), ((1, 1, -inf), 'inf')]:
-		expectError("halfLengths=%r" % (hl, ), lambda: build(halfLengths=hl), [('halfLength', 'half-length'), needle])
+		expectError("halfLengths=%r" % (hl,), lambda: build(halfLengths=hl), [('halfLength', 'half-length'), needle])
 	# Shape indices: non-convex (< 1), edged [1, 2), too box-like (> 10), not finite.
-	for si, needle in [((0.5, 2), '0.5'), ((2, 0), '0'), ((-3, 2), '-3'), ((1, 2), '1'), ((1.5, 2), '1.5'), ((2, 1.99), '1.99'), ((10.5, 2), '10.5'),
-	                   ((2, 11), '11')]:
-		expectError("shapeIndices=%r" % (si, ), lambda: build(shapeIndices=si), [('shapeIndices', 'shape index'), needle, '10'])  # value and range
+	for si, needle in [
+	        ((0.5, 2), '0.5'), ((2, 0), '0'), ((-3, 2), '-3'), ((1, 2), '1'), ((1.5, 2), '1.5'), ((2, 1.99), '1.99'), ((10.5, 2), '10.5'), ((2, 11), '11')
+	]:
+		expectError("shapeIndices=%r" % (si,), lambda: build(shapeIndices=si), [('shapeIndices', 'shape index'), needle, '10'])  # value and range
 	for si, needle in [((nan, 2), 'nan'), ((2, inf), 'inf')]:
-		expectError("shapeIndices=%r" % (si, ), lambda: build(shapeIndices=si), [('shapeIndices', 'shape index'), needle])
+		expectError("shapeIndices=%r" % (si,), lambda: build(shapeIndices=si), [('shapeIndices', 'shape index'), needle])
 	# Wrong types and lengths.
-	for kw, name in [({'halfLengths': '111'}, 'halfLengths'), ({'halfLengths': 'abc'}, 'halfLengths'), ({'halfLengths': (1, 1)}, 'halfLengths'),
-	                 ({'halfLengths': (1, 1, 1, 1)}, 'halfLengths'), ({'halfLengths': None}, 'halfLengths'), ({'halfLengths': 1.0}, 'halfLengths'),
-	                 ({'halfLengths': ('a', 1, 1)}, 'halfLengths'), ({'shapeIndices': '22'}, 'shapeIndices'), ({'shapeIndices': (2, 2, 2)}, 'shapeIndices'),
-	                 ({'shapeIndices': None}, 'shapeIndices'), ({'shapeIndices': 3.0}, 'shapeIndices'), ({'center': None}, 'center'),
-	                 ({'center': (0, 0)}, 'center'), ({'center': (nan, 0, 0)}, 'center'), ({'center': '000'}, 'center')]:
+	for kw, name in [
+	        ({
+	                'halfLengths': '111'
+	        }, 'halfLengths'), ({
+	                'halfLengths': 'abc'
+	        }, 'halfLengths'), ({
+	                'halfLengths': (1, 1)
+	        }, 'halfLengths'), ({
+	                'halfLengths': (1, 1, 1, 1)
+	        }, 'halfLengths'), ({
+	                'halfLengths': None
+	        }, 'halfLengths'), ({
+	                'halfLengths': 1.0
+	        }, 'halfLengths'), ({
+	                'halfLengths': ('a', 1, 1)
+	        }, 'halfLengths'), ({
+	                'shapeIndices': '22'
+	        }, 'shapeIndices'), ({
+	                'shapeIndices': (2, 2, 2)
+	        }, 'shapeIndices'), ({
+	                'shapeIndices': None
+	        }, 'shapeIndices'), ({
+	                'shapeIndices': 3.0
+	        }, 'shapeIndices'), ({
+	                'center': None
+	        }, 'center'), ({
+	                'center': (0, 0)
+	        }, 'center'), ({
+	                'center': (nan, 0, 0)
+	        }, 'center'), ({
+	                'center': '000'
+	        }, 'center')
+	]:
 		expectError("%r" % kw, lambda: build(**kw), [name])
 	# Orientation: zero, not finite, wrong length or type. The message must show the quaternion's (w, x, y, z).
-	for ori, needle in [(Quaternion(0, 0, 0, 0), ('(0, 0, 0, 0)', '(0.0, 0.0, 0.0, 0.0)')), ((0, 0, 0, 0), ('(0, 0, 0, 0)', '(0.0, 0.0, 0.0, 0.0)')),
-	                    ((nan, 0, 0, 1), 'nan'), ((1, 0, 0), '(1, 0, 0)'), ((1, 0, 0, 0, 0), '(1, 0, 0, 0, 0)'), (None, 'None'), ('1000', '1000')]:
-		expectError("orientation=%r" % (ori, ), lambda: build(orientation=ori), ['orientation', needle])
+	for ori, needle in [
+	        (Quaternion(0, 0, 0, 0), ('(0, 0, 0, 0)', '(0.0, 0.0, 0.0, 0.0)')), ((0, 0, 0, 0), ('(0, 0, 0, 0)', '(0.0, 0.0, 0.0, 0.0)')),
+	        ((nan, 0, 0, 1), 'nan'), ((1, 0, 0), '(1, 0, 0)'), ((1, 0, 0, 0, 0), '(1, 0, 0, 0, 0)'), (None, 'None'), ('1000', '1000')
+	]:
+		expectError("orientation=%r" % (ori,), lambda: build(orientation=ori), ['orientation', needle])
 
 	# Direct construction of the shape.
-	for kw, needle in [({'halfLengths': (0, 1, 1)}, '0'), ({'halfLengths': (1, nan, 1)}, 'nan'), ({'halfLengths': (1, 1, -2)}, '-2'),
-	                   ({'shapeIndices': (1, 2)}, '1'), ({'shapeIndices': (2, 10.01)}, '10.01'), ({'shapeIndices': (nan, 2)}, 'nan')]:
+	for kw, needle in [
+	        ({
+	                'halfLengths': (0, 1, 1)
+	        }, '0'), ({
+	                'halfLengths': (1, nan, 1)
+	        }, 'nan'), ({
+	                'halfLengths': (1, 1, -2)
+	        }, '-2'), ({
+	                'shapeIndices': (1, 2)
+	        }, '1'), ({
+	                'shapeIndices': (2, 10.01)
+	        }, '10.01'), ({
+	                'shapeIndices': (nan, 2)
+	        }, 'nan')
+	]:
 		expectError("Superellipsoid(%r)" % kw, lambda: Superellipsoid(**kw), [needle])
 		expectError("superellipsoidShape(%r)" % kw, lambda: superellipsoidShape(**dict({'halfLengths': (1, 1, 1)}, **kw)), [needle])
 	expectError("Superellipsoid(halfLengths='abc')", lambda: Superellipsoid(halfLengths='abc'), [])  # boost.python's TypeError
@@ -71,21 +115,25 @@ def _seBadInputCheck():
 
 	def kept(what):
 		if not (shape.halfLengths == hl0 and shape.shapeIndices == si0 and shape.volume() == vol0 and shape.boundingRadius() == br0):
-			failures.append("%s: the shape did not keep its previous values: halfLengths %r, shapeIndices %r, volume %r (was %r, %r, %r)" %
-			                (what, shape.halfLengths, shape.shapeIndices, shape.volume(), hl0, si0, vol0))
+			failures.append(
+			        "%s: the shape did not keep its previous values: halfLengths %r, shapeIndices %r, volume %r (was %r, %r, %r)" %
+			        (what, shape.halfLengths, shape.shapeIndices, shape.volume(), hl0, si0, vol0)
+			)
 
 	for hl, needle in [((0, 1, 1), '0'), ((-1, 1, 1), '-1'), ((nan, 1, 1), 'nan'), ((1, 1, inf), 'inf'), ((0.01, 0.01, -0.01), '-0.01')]:
+
 		def setHl():
 			shape.halfLengths = hl
 
-		expectError("shape.halfLengths = %r" % (hl, ), setHl, [needle])
-		kept("shape.halfLengths = %r" % (hl, ))
+		expectError("shape.halfLengths = %r" % (hl,), setHl, [needle])
+		kept("shape.halfLengths = %r" % (hl,))
 	for si, needle in [((1.5, 2), '1.5'), ((0.5, 2), '0.5'), ((2, 11), '11'), ((nan, 2), 'nan'), ((2, 0), '0')]:
+
 		def setSi():
 			shape.shapeIndices = si
 
-		expectError("shape.shapeIndices = %r" % (si, ), setSi, [needle, '10'])
-		kept("shape.shapeIndices = %r" % (si, ))
+		expectError("shape.shapeIndices = %r" % (si,), setSi, [needle, '10'])
+		kept("shape.shapeIndices = %r" % (si,))
 
 	def setStr():
 		shape.halfLengths = 'abc'
@@ -99,8 +147,10 @@ def _seBadInputCheck():
 
 	# Wrong engine options are refused with the option's name and range.
 	from superellipsoid import engines
-	for option, value, needle in (('restitution', 0, '(0, 1]'), ('restitution', float('nan'), '(0, 1]'), ('damping', -1, '[0, 1)'),
-	                              ('rollingFriction', -0.1, '>= 0'), ('linear', True, 'normalStiffness')):
+	for option, value, needle in (
+	        ('restitution', 0, '(0, 1]'), ('restitution', float('nan'), '(0, 1]'), ('damping', -1, '[0, 1)'), ('rollingFriction', -0.1, '>= 0'),
+	        ('linear', True, 'normalStiffness')
+	):
 		expectError("engines(%s=%r)" % (option, value), lambda: engines(**{option: value}), [option, needle])
 
 	# The scene holds only the valid body, with finite state, and steps without producing NaN.

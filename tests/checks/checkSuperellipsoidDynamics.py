@@ -19,11 +19,7 @@ def _seDynamicsCheck():
 	# (a) free fall
 	O.reset()
 	g = 9.81
-	O.engines = [
-	        ForceResetter(),
-	        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Superellipsoid_Aabb()]),
-	        NewtonIntegrator(gravity=(0, 0, -g), damping=0)
-	]
+	O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Superellipsoid_Aabb()]), NewtonIntegrator(gravity=(0, 0, -g), damping=0)]
 	mat = O.materials.append(FrictMat(density=2650))
 	z0 = 1.0
 	se = O.bodies.append(superellipsoid((0, 0, z0), (0.03, 0.02, 0.01), (3, 4), orientation=Quaternion((1, 1, 0), 0.5), material=mat))
@@ -40,8 +36,10 @@ def _seDynamicsCheck():
 	t = O.time
 	a = O.bodies[se].state
 	err = a.pos[2] - (z0 - g * t * t / 2)
-	print("checkSuperellipsoidDynamics: free fall t = %g s: |super-ellipsoid - sphere| <= %.2g; z - (z0 - g t^2/2) = %.3g (g t dt/2 = %.3g)" %
-	      (t, worst, err, g * t * O.dt / 2))
+	print(
+	        "checkSuperellipsoidDynamics: free fall t = %g s: |super-ellipsoid - sphere| <= %.2g; z - (z0 - g t^2/2) = %.3g (g t dt/2 = %.3g)" %
+	        (t, worst, err, g * t * O.dt / 2)
+	)
 	check(worst < 1e-14, "the falling super-ellipsoid departs from the sphere by %g" % worst)
 	check(abs(err) <= g * t * O.dt, "free fall z off z0 - g t^2/2 by %g, more than the leapfrog's g t dt = %g" % (err, g * t * O.dt))
 	check(abs(a.pos[0]) + abs(a.pos[1]) == 0 and a.angVel.norm() == 0, "the falling super-ellipsoid moved sideways or started to spin")
@@ -81,8 +79,10 @@ def _seDynamicsCheck():
 
 	tolL, tolE, minAngle = 1e-3, 2e-4, 10.0
 	dL, dE, angle, wdt = spin(True, 2000, 1e-5)
-	print("checkSuperellipsoidDynamics: free rotation, 2000 steps, |w| dt = %.2g rad: max drift |dL|/|L| = %.3g (tol %g), dE/E = %.3g (tol %g); w turned by up to %.1f deg" %
-	      (wdt, dL, tolL, dE, tolE, angle))
+	print(
+	        "checkSuperellipsoidDynamics: free rotation, 2000 steps, |w| dt = %.2g rad: max drift |dL|/|L| = %.3g (tol %g), dE/E = %.3g (tol %g); w turned by up to %.1f deg"
+	        % (wdt, dL, tolL, dE, tolE, angle)
+	)
 	check(dL < tolL, "angular momentum drifted by %g (relative), tolerance %g" % (dL, tolL))
 	check(dE < tolE, "rotational kinetic energy drifted by %g (relative), tolerance %g" % (dE, tolE))
 	check(angle > minAngle, "angular velocity turned by only %g deg: the rotation is not a precession" % angle)

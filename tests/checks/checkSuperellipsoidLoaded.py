@@ -54,7 +54,9 @@ def _seLoadedCheck():
 	check(soPath.startswith(libDir + os.sep), "the loaded %s is not under yade's libDir %s" % (soPath, libDir))
 	# The same directory walk as yade's plugin loader (yade/__init__.py) must see exactly one candidate.
 	candidates = [
-	        os.path.join(root, f) for root, dirs, files in os.walk(yade.config.libDir) for f in files
+	        os.path.join(root, f)
+	        for root, dirs, files in os.walk(yade.config.libDir)
+	        for f in files
 	        if f.startswith('libsuperellipsoid') and f.endswith('.so')
 	]
 	check(len(candidates) == 1, "yade's plugin directory holds %d copies of the plugin: %s" % (len(candidates), candidates))

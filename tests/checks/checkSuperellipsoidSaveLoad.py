@@ -52,14 +52,31 @@ def _seSaveLoadCheck():
 		out = []
 		for b in O.bodies:
 			s, st = b.shape, b.state
-			out.append({
-			        'halfLengths': s.halfLengths, 'shapeIndices': s.shapeIndices, 'color': s.color, 'wire': s.wire,
-			        'mass': st.mass, 'inertia': st.inertia, 'aspherical': b.aspherical, 'mask': b.mask, 'density': b.material.density,
-			        'pos': st.pos, 'ori': q4(st.ori), 'vel': st.vel, 'angVel': st.angVel, 'angMom': st.angMom,
-			        'volume()': s.volume(), 'boundingRadius()': s.boundingRadius(), 'principalInertia()': s.principalInertia(),
-			        'isSphere()': s.isSphere(), 'insideOutside()': s.insideOutside(Vector3(0.003, -0.004, 0.002)),
-			        'gradient()': s.gradient(Vector3(0.003, -0.004, 0.002)), 'supportPoint()': s.supportPoint(Vector3(1, -2, 0.5)),
-			})
+			out.append(
+			        {
+			                'halfLengths': s.halfLengths,
+			                'shapeIndices': s.shapeIndices,
+			                'color': s.color,
+			                'wire': s.wire,
+			                'mass': st.mass,
+			                'inertia': st.inertia,
+			                'aspherical': b.aspherical,
+			                'mask': b.mask,
+			                'density': b.material.density,
+			                'pos': st.pos,
+			                'ori': q4(st.ori),
+			                'vel': st.vel,
+			                'angVel': st.angVel,
+			                'angMom': st.angMom,
+			                'volume()': s.volume(),
+			                'boundingRadius()': s.boundingRadius(),
+			                'principalInertia()': s.principalInertia(),
+			                'isSphere()': s.isSphere(),
+			                'insideOutside()': s.insideOutside(Vector3(0.003, -0.004, 0.002)),
+			                'gradient()': s.gradient(Vector3(0.003, -0.004, 0.002)),
+			                'supportPoint()': s.supportPoint(Vector3(1, -2, 0.5)),
+			        }
+			)
 			out[-1] = {k: copy(v) for k, v in out[-1].items()}  # attribute access returns live references to vectors
 		return out
 
@@ -86,18 +103,29 @@ def _seSaveLoadCheck():
 			check(len(O.bodies) == 0, "O.reset() left bodies")
 			O.load(target)
 			check(len(O.bodies) == len(specs), "%s: %d bodies loaded, %d saved" % (target, len(O.bodies), len(specs)))
-			check([type(e).__name__ for e in O.engines] == ['ForceResetter', 'InsertionSortCollider', 'NewtonIntegrator'], "%s: engines not restored" % target)
+			check(
+			        [type(e).__name__ for e in O.engines] == ['ForceResetter', 'InsertionSortCollider', 'NewtonIntegrator'],
+			        "%s: engines not restored" % target
+			)
 			check(type(O.engines[1].boundDispatcher.functors[0]).__name__ == 'Bo1_Superellipsoid_Aabb', "%s: bound functor not restored" % target)
 			got = snapshot()
 			for i, (r, g) in enumerate(zip(ref, got)):
-				check(type(O.bodies[i].shape).__name__ == 'Superellipsoid', "%s: body %d has shape %s" % (target, i, type(O.bodies[i].shape).__name__))
+				check(
+				        type(O.bodies[i].shape).__name__ == 'Superellipsoid',
+				        "%s: body %d has shape %s" % (target, i, type(O.bodies[i].shape).__name__)
+				)
 				for key in r:
 					check(r[key] == g[key], "%s: body %d: %s is %r after load, %r before" % (target, i, key, g[key], r[key]))
 			traj = trajectory(N)
 			for k in range(N):
-				check(traj[k] == refTraj[k], "%s: step %d after load differs from the run without save/load:\n%r\n%r" % (target, k + 1, traj[k], refTraj[k]))
-			print("checkSuperellipsoidSaveLoad: %s: %d bodies, %d attributes each, and %d steps after load identical" %
-			      (os.path.basename(target), len(got), len(ref[0]), N))
+				check(
+				        traj[k] == refTraj[k],
+				        "%s: step %d after load differs from the run without save/load:\n%r\n%r" % (target, k + 1, traj[k], refTraj[k])
+				)
+			print(
+			        "checkSuperellipsoidSaveLoad: %s: %d bodies, %d attributes each, and %d steps after load identical" %
+			        (os.path.basename(target), len(got), len(ref[0]), N)
+			)
 	finally:
 		shutil.rmtree(tmp, ignore_errors=True)
 

@@ -69,8 +69,14 @@ def _seShapeCheck():
 	vals = [se.volume()] + list(se.principalInertia(1.0))
 	names = ['volume', 'Ixx', 'Iyy', 'Izz']
 	for k in range(4):
-		print("checkSuperellipsoidShape: %s plugin %.8g, Monte Carlo %.8g +- %.2g (%.2f sigma)" % (names[k], vals[k], mc[k], sigma[k], abs(vals[k] - mc[k]) / sigma[k]))
-		check(abs(vals[k] - mc[k]) < 5 * sigma[k], "%s = %r differs from the Monte Carlo estimate %r by more than 5 sigma (%r)" % (names[k], vals[k], mc[k], sigma[k]))
+		print(
+		        "checkSuperellipsoidShape: %s plugin %.8g, Monte Carlo %.8g +- %.2g (%.2f sigma)" %
+		        (names[k], vals[k], mc[k], sigma[k], abs(vals[k] - mc[k]) / sigma[k])
+		)
+		check(
+		        abs(vals[k] - mc[k]) < 5 * sigma[k],
+		        "%s = %r differs from the Monte Carlo estimate %r by more than 5 sigma (%r)" % (names[k], vals[k], mc[k], sigma[k])
+		)
 	# The Monte Carlo estimate is sharp enough to see a swap of s1 and s2.
 	swapped = Superellipsoid(halfLengths=p[0], shapeIndices=(p[1][1], p[1][0])).volume()
 	check(abs(swapped - mc[0]) > 20 * sigma[0], "Monte Carlo test too weak to tell s1 from s2")
@@ -79,10 +85,15 @@ def _seShapeCheck():
 	mat = O.materials.append(FrictMat(density=2650))
 	bod = superellipsoid((0, 0, 0), p[0], p[1], material=mat)
 	check(rel(bod.state.mass, 2650 * se.volume()) < 1e-12, "mass %r != density * volume %r" % (bod.state.mass, 2650 * se.volume()))
-	check(vrel(bod.state.inertia, se.principalInertia(2650)) < 1e-12, "state.inertia %r != principalInertia(2650) %r" % (bod.state.inertia, se.principalInertia(2650)))
+	check(
+	        vrel(bod.state.inertia, se.principalInertia(2650)) < 1e-12,
+	        "state.inertia %r != principalInertia(2650) %r" % (bod.state.inertia, se.principalInertia(2650))
+	)
 	check(vrel(bod.state.inertia, 2650 * Vector3(*mc[1:])) < 2e-3, "state.inertia far from the Monte Carlo inertia")
-	for hl, si, expected in [((r, r, r), (2, 2), False), ((r, r, r), (2, 3), True), ((r, r, r), (3, 2), True), ((a, b, c), (2, 2), True),
-	                         ((r, r, r * (1 + 1e-9)), (2, 2), True), (p[0], p[1], True)]:
+	for hl, si, expected in [
+	        ((r, r, r), (2, 2), False), ((r, r, r), (2, 3), True), ((r, r, r), (3, 2), True), ((a, b, c), (2, 2), True),
+	        ((r, r, r * (1 + 1e-9)), (2, 2), True), (p[0], p[1], True)
+	]:
 		bb = superellipsoid((0, 0, 0), hl, si, material=mat)
 		check(bb.aspherical == expected, "aspherical is %s for halfLengths %s, shapeIndices %s" % (bb.aspherical, hl, si))
 		check(bb.shape.isSphere() == (not expected), "isSphere() is %s for halfLengths %s, shapeIndices %s" % (bb.shape.isSphere(), hl, si))
@@ -127,15 +138,23 @@ def _seShapeCheck():
 			nrm = np.array(se.normal(Vector3(*sp)))
 			check(nrm.dot(d) > 1 - 1e-9, "normal at supportPoint(d) is not d: n.d = %r for %s" % (nrm.dot(d), shape))
 			best = (samples @ d).max()
-			check(sp.dot(d) >= best - 1e-12 * R, "a surface point lies farther along d than supportPoint(d) for %s: %r > %r" % (shape, best, sp.dot(d)))
+			check(
+			        sp.dot(d) >= best - 1e-12 * R,
+			        "a surface point lies farther along d than supportPoint(d) for %s: %r > %r" % (shape, best, sp.dot(d))
+			)
 			worstGap = max(worstGap, (sp.dot(d) - best) / R)
 		check(worstF < 1e-9, "supportPoint off the surface: |F| = %g for %s" % (worstF, shape))
 		check(worstGap < 1e-3, "supportPoint is %g R beyond every sampled surface point for %s" % (worstGap, shape))
 		rmax = np.linalg.norm(samples, axis=1).max()
-		print("checkSuperellipsoidShape: %s: supportPoint |F| <= %.2g, lead over samples <= %.2g R; boundingRadius %.10g, sampled max |x| %.10g" %
-		      (shape, worstF, worstGap, se.boundingRadius(), rmax))
+		print(
+		        "checkSuperellipsoidShape: %s: supportPoint |F| <= %.2g, lead over samples <= %.2g R; boundingRadius %.10g, sampled max |x| %.10g" %
+		        (shape, worstF, worstGap, se.boundingRadius(), rmax)
+		)
 		check(se.boundingRadius() >= rmax, "boundingRadius %r < sampled max |x| %r for %s" % (se.boundingRadius(), rmax, shape))
-		check(se.boundingRadius() <= rmax * (1 + 1e-3), "boundingRadius %r is not tight (sampled max |x| %r) for %s" % (se.boundingRadius(), rmax, shape))
+		check(
+		        se.boundingRadius() <= rmax * (1 + 1e-3),
+		        "boundingRadius %r is not tight (sampled max |x| %r) for %s" % (se.boundingRadius(), rmax, shape)
+		)
 
 
 try:

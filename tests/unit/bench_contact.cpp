@@ -44,14 +44,14 @@ std::vector<Pair> makePairs(double index, int n)
 		k.s1.halfLengths = Vec3(uniform(rng, 0.3, 1), uniform(rng, 0.3, 1), uniform(rng, 0.3, 1));
 		k.s2.halfLengths = Vec3(uniform(rng, 0.3, 1), uniform(rng, 0.3, 1), uniform(rng, 0.3, 1));
 		k.s1.s1 = k.s1.s2 = k.s2.s1 = k.s2.s2 = index;
-		k.p1.orientation = randomRotation(rng);
-		k.p2.orientation = randomRotation(rng);
-		const Vec3   u   = randomUnit(rng);
-		const double overlap = uniform(rng, 0, 0.05) * k.s1.halfLengths.minCoeff();
-		k.p2.position = (reach(k.s1, k.p1.orientation, u) + reach(k.s2, k.p2.orientation, u) - overlap) * u;
-		const ContactPoint c = superellipsoidPair(k.s1, k.p1, k.s2, k.p2, k.warm);
+		k.p1.orientation                      = randomRotation(rng);
+		k.p2.orientation                      = randomRotation(rng);
+		const Vec3   u                        = randomUnit(rng);
+		const double overlap                  = uniform(rng, 0, 0.05) * k.s1.halfLengths.minCoeff();
+		k.p2.position                         = (reach(k.s1, k.p1.orientation, u) + reach(k.s2, k.p2.orientation, u) - overlap) * u;
+		const ContactPoint c                  = superellipsoidPair(k.s1, k.p1, k.s2, k.p2, k.warm);
 		if (!c.converged || !c.overlapping) continue;
-		const double size = k.s2.halfLengths.minCoeff();
+		const double size    = k.s2.halfLengths.minCoeff();
 		k.moved2.position    = k.p2.position + 1e-4 * size * randomUnit(rng);
 		k.moved2.orientation = (Quat(Eigen::AngleAxisd(1e-4, randomUnit(rng))) * k.p2.orientation).normalized();
 		pairs.push_back(k);
@@ -90,8 +90,13 @@ template <class Solve> Stats measure(const std::vector<Pair>& pairs, int repeats
 
 void report(const char* what, const Stats& s)
 {
-	std::printf("  %-6s %8.0f ns/call   iterations per pair (both sub-problems): mean %.2f max %d   not converged %d\n", what, s.nsPerCall,
-	            s.meanIterations, s.maxIterations, s.notConverged);
+	std::printf(
+	        "  %-6s %8.0f ns/call   iterations per pair (both sub-problems): mean %.2f max %d   not converged %d\n",
+	        what,
+	        s.nsPerCall,
+	        s.meanIterations,
+	        s.maxIterations,
+	        s.notConverged);
 }
 
 } // namespace

@@ -16,10 +16,7 @@ struct Input {
 	double k1, k2, depth, width1, width2;
 };
 
-double secondsSince(std::chrono::steady_clock::time_point start)
-{
-	return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+double secondsSince(std::chrono::steady_clock::time_point start) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
 
 } // namespace
 
@@ -51,6 +48,5 @@ int main()
 			sum += h.forceRadius + h.contactRadius + h.axisRatio;
 		}
 	const double seconds = secondsSince(start);
-	std::printf("ellipticalHertz: %.1f ns/call (%zu inputs x %d, checksum %.6g)\n", 1e9 * seconds / (inputs.size() * repeats),
-	            inputs.size(), repeats, sum);
+	std::printf("ellipticalHertz: %.1f ns/call (%zu inputs x %d, checksum %.6g)\n", 1e9 * seconds / (inputs.size() * repeats), inputs.size(), repeats, sum);
 }

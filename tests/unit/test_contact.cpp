@@ -37,7 +37,8 @@ Vec3 randomUnit(std::mt19937& rng)
 {
 	std::normal_distribution<double> normal;
 	Vec3                             v;
-	do v = Vec3(normal(rng), normal(rng), normal(rng));
+	do
+		v = Vec3(normal(rng), normal(rng), normal(rng));
 	while (v.norm() < 1e-6);
 	return v.normalized();
 }
@@ -72,8 +73,12 @@ ContactPoint solveNew(const ShapeParams& s1, const Pose& p1, const ShapeParams& 
 
 ShapeParams randomShape(std::mt19937& rng, double scale = 1)
 {
-	return shape(scale * uniform(rng, 0.2, 1), scale * uniform(rng, 0.2, 1), scale * uniform(rng, 0.2, 1), uniform(rng, minShapeIndex, maxShapeIndex),
-	             uniform(rng, minShapeIndex, maxShapeIndex));
+	return shape(
+	        scale * uniform(rng, 0.2, 1),
+	        scale * uniform(rng, 0.2, 1),
+	        scale * uniform(rng, 0.2, 1),
+	        uniform(rng, minShapeIndex, maxShapeIndex),
+	        uniform(rng, minShapeIndex, maxShapeIndex));
 }
 
 // Support function of a placed shape along the global unit direction u.
@@ -135,12 +140,14 @@ const CrossedRods crossedRods[] = {
 	// "L": the ends overlap by a corner
 	{ 9.3053130585317589, Quat::Identity(), quarterTurnZ, Vec3(-1.1391178299865716, 1.1316612922320839, -0.00092802685699764416) },
 	{ 8.101712037869147, Quat::Identity(), quarterTurnZ, Vec3(1.1814365442808183, -1.0299236877583364, 0.00021091005085459403) },
-	{ 8.1238108313814514, Quat(0.36045485544954553, -0.51602409839285723, -0.59711592401583968, 0.49723636265602711),
+	{ 8.1238108313814514,
+	  Quat(0.36045485544954553, -0.51602409839285723, -0.59711592401583968, 0.49723636265602711),
 	  Quat(-0.096719131286619742, -0.78710885825533505, -0.057340579796807956, 0.6064792764866006),
 	  Vec3(0.51906845636153687, -1.0566506578807149, -1.0391717610947495) },
 	// "T": an end face pressed into a side face
 	{ 9.167280646546029, Quat::Identity(), quarterTurnZ, Vec3(-0.00039398343948913853, -1.1560419796529604, 0.086334783931673778) },
-	{ 9.0156739871401612, Quat(-0.34302591025826223, -0.8146778772061779, -0.21941894261826847, 0.4129025416519102),
+	{ 9.0156739871401612,
+	  Quat(-0.34302591025826223, -0.8146778772061779, -0.21941894261826847, 0.4129025416519102),
 	  Quat(-0.53452213443753194, -0.7312168737013095, 0.42091162920899022, 0.049410239904921327),
 	  Vec3(-0.58733187151158939, 0.018340114606862724, 1.0292057448886403) },
 };
@@ -153,9 +160,9 @@ ShapeParams blockyRod(double s) { return shape(1, 0.2, 0.2, s, s); }
 
 TEST(Pair, SpheresMatchClosedForm)
 {
-	std::mt19937       rng(1);
-	const double       r1 = 0.5, r2 = 0.3;
-	const ShapeParams  s1 = sphere(r1), s2 = sphere(r2);
+	std::mt19937      rng(1);
+	const double      r1 = 0.5, r2 = 0.3;
+	const ShapeParams s1 = sphere(r1), s2 = sphere(r2);
 	for (const double gap : { -0.05, -1e-4, 0.02 }) {
 		for (int k = 0; k < 20; ++k) {
 			const Vec3         u = randomUnit(rng), c1(0.1, -0.2, 0.3), c2 = c1 + (r1 + r2 + gap) * u;
@@ -232,11 +239,11 @@ TEST(Pair, RotatedShapesSatisfyKktConditionsAndAreOptimal)
 	std::mt19937 rng(3);
 	int          checked = 0;
 	for (int k = 0; k < 40; ++k) {
-		const ShapeParams s1 = k < 20 ? shape(0.6, 0.3, 0.2, 2, 2) : randomShape(rng);
-		const ShapeParams s2 = k < 20 ? shape(0.4, 0.4, 0.15, 2, 2) : randomShape(rng);
-		const Pose        p1 = pose(Vec3(0.3, 0.1, -0.2), randomRotation(rng));
-		const Pose        p2 = partnerAlong(rng, s1, p1, s2, uniform(rng, -0.05, 0.1) * s1.halfLengths.minCoeff());
-		const ContactPoint c = solveNew(s1, p1, s2, p2);
+		const ShapeParams  s1 = k < 20 ? shape(0.6, 0.3, 0.2, 2, 2) : randomShape(rng);
+		const ShapeParams  s2 = k < 20 ? shape(0.4, 0.4, 0.15, 2, 2) : randomShape(rng);
+		const Pose         p1 = pose(Vec3(0.3, 0.1, -0.2), randomRotation(rng));
+		const Pose         p2 = partnerAlong(rng, s1, p1, s2, uniform(rng, -0.05, 0.1) * s1.halfLengths.minCoeff());
+		const ContactPoint c  = solveNew(s1, p1, s2, p2);
 		ASSERT_TRUE(c.converged) << k;
 		expectDeepestPoint(s1, p1, s2, p2, c.point1, rng);
 		expectDeepestPoint(s2, p2, s1, p1, c.point2, rng);
@@ -254,7 +261,7 @@ TEST(Pair, BlockyNearParallelFacesGiveFaceNormalAndDepth)
 	// must not tilt it).
 	for (const double s : { 8.0, 10.0 })
 		for (const double tilt : { 0.0, 1e-4, 1e-3, 1e-2 }) {
-			const ShapeParams  cube = shape(0.5, 0.5, 0.5, s, s);
+			const ShapeParams  cube    = shape(0.5, 0.5, 0.5, s, s);
 			const double       overlap = 0.01;
 			const Pose         p1      = pose(Vec3::Zero());
 			const Pose         p2      = pose(Vec3(0.2, 0.1, 1 - overlap), Quat(Eigen::AngleAxisd(tilt, Vec3::UnitX())));
@@ -277,11 +284,11 @@ TEST(Pair, WarmStartedSequenceNeedsFewIterations)
 		long              total = 0, worst = 0, steps = 0;
 		for (int k = 0; k <= 2000; ++k) {
 			// body 2 orbits body 1 while spinning: per step ~1e-3 of the size in translation, 2e-3 rad in rotation
-			const double       t     = 2e-3 * k;
-			const Vec3         axis  = Vec3(std::cos(t), std::sin(0.7 * t), 0.3 * std::cos(1.3 * t)).normalized();
-			const Pose         p1    = pose(Vec3::Zero(), Quat(Eigen::AngleAxisd(0.5 * t, Vec3::UnitZ())));
-			const Pose         p2    = pose(0.55 * axis, Quat(Eigen::AngleAxisd(t, Vec3(1, 2, 3).normalized())));
-			const ContactPoint c     = superellipsoidPair(s1, p1, s2, p2, warm);
+			const double       t    = 2e-3 * k;
+			const Vec3         axis = Vec3(std::cos(t), std::sin(0.7 * t), 0.3 * std::cos(1.3 * t)).normalized();
+			const Pose         p1   = pose(Vec3::Zero(), Quat(Eigen::AngleAxisd(0.5 * t, Vec3::UnitZ())));
+			const Pose         p2   = pose(0.55 * axis, Quat(Eigen::AngleAxisd(t, Vec3(1, 2, 3).normalized())));
+			const ContactPoint c    = superellipsoidPair(s1, p1, s2, p2, warm);
 			ASSERT_TRUE(c.converged) << "s=" << s << " step " << k;
 			if (k == 0) continue; // the cold start
 			// a warm solve accepts a step below sqrt(tol) size after one iteration: it agrees with a cold solve to the
@@ -306,8 +313,8 @@ TEST(Pair, IsScaleInvariantForTinyBodies)
 	std::mt19937 rng(4);
 	for (int k = 0; k < 50; ++k) {
 		const ShapeParams  s1 = randomShape(rng), s2 = randomShape(rng);
-		const Pose         p1 = pose(Vec3(0.1, 0.2, 0.3), randomRotation(rng));
-		const Pose         p2 = partnerAlong(rng, s1, p1, s2, uniform(rng, -0.05, 0.1) * s1.halfLengths.minCoeff());
+		const Pose         p1   = pose(Vec3(0.1, 0.2, 0.3), randomRotation(rng));
+		const Pose         p2   = partnerAlong(rng, s1, p1, s2, uniform(rng, -0.05, 0.1) * s1.halfLengths.minCoeff());
 		const ContactPoint unit = solveNew(s1, p1, s2, p2);
 		const double       f    = 1e-4;
 		ShapeParams        t1 = s1, t2 = s2;
@@ -327,8 +334,8 @@ TEST(Pair, SizeRatioOfAThousandConverges)
 	std::mt19937 rng(5);
 	for (int k = 0; k < 100; ++k) {
 		const ShapeParams big = randomShape(rng), small = randomShape(rng, 1e-3);
-		const Pose        p1  = pose(Vec3::Zero(), randomRotation(rng));
-		const Pose        p2  = partnerAlong(rng, big, p1, small, uniform(rng, -0.05, 0.2) * small.halfLengths.minCoeff());
+		const Pose        p1 = pose(Vec3::Zero(), randomRotation(rng));
+		const Pose        p2 = partnerAlong(rng, big, p1, small, uniform(rng, -0.05, 0.2) * small.halfLengths.minCoeff());
 		for (const bool swap : { false, true }) {
 			const ContactPoint c = swap ? solveNew(small, p2, big, p1) : solveNew(big, p1, small, p2);
 			ASSERT_TRUE(c.converged) << k;
@@ -345,10 +352,10 @@ TEST(Pair, DeepOverlapsConvergeOrAreFlagged)
 	int          converged = 0, total = 0;
 	for (int k = 0; k < 500; ++k) {
 		const ShapeParams  s1 = randomShape(rng), s2 = randomShape(rng);
-		const Pose         p1 = pose(Vec3::Zero(), randomRotation(rng));
+		const Pose         p1      = pose(Vec3::Zero(), randomRotation(rng));
 		const double       overlap = uniform(rng, 0.1, 1.0) * (s1.halfLengths.minCoeff() + s2.halfLengths.minCoeff());
-		const Pose         p2 = partnerAlong(rng, s1, p1, s2, overlap);
-		const ContactPoint c  = solveNew(s1, p1, s2, p2);
+		const Pose         p2      = partnerAlong(rng, s1, p1, s2, overlap);
+		const ContactPoint c       = solveNew(s1, p1, s2, p2);
 		ASSERT_TRUE(allFinite(c));
 		if (centreInside(s1, p1, s2, p2)) {
 			EXPECT_TRUE(c.overlapping && !c.converged) << k;
@@ -527,7 +534,7 @@ TEST(MayOverlap, RejectsFarPairsIncludingBySeparatingAxis)
 	std::mt19937      rng(8);
 	const ShapeParams a = shape(0.5, 0.3, 0.2, 4, 4), b = shape(0.4, 0.1, 0.3, 2, 8);
 	for (int k = 0; k < 100; ++k) {
-		const Pose p1 = pose(Vec3::Zero(), randomRotation(rng));
+		const Pose p1  = pose(Vec3::Zero(), randomRotation(rng));
 		const Pose far = pose((a.halfLengths.norm() + b.halfLengths.norm() + 1e-3) * randomUnit(rng), randomRotation(rng));
 		EXPECT_FALSE(mayOverlap(a, p1, b, far));
 	}
@@ -554,13 +561,13 @@ TEST(Plane, EllipsoidMatchesSupportFunctionClosedForm)
 	std::mt19937      rng(9);
 	const ShapeParams e = shape(0.5, 0.3, 0.2, 2, 2);
 	for (int k = 0; k < 50; ++k) {
-		const Pose   p = pose(Vec3(0.1, 0.2, 0.3), randomRotation(rng));
-		const Vec3   n = randomUnit(rng);
-		const Mat3   R = p.orientation.toRotationMatrix();
-		const Mat3   M = R * Vec3(0.25, 0.09, 0.04).asDiagonal() * R.transpose(); // R diag(a^2) R^T
-		const double h = std::sqrt(n.dot(M * n));                                  // support function along n
-		const Vec3   planePoint = p.position - (h - 0.01) * n + 0.7 * n.unitOrthogonal();
-		const ContactPoint c = superellipsoidPlane(e, p, planePoint, n);
+		const Pose         p          = pose(Vec3(0.1, 0.2, 0.3), randomRotation(rng));
+		const Vec3         n          = randomUnit(rng);
+		const Mat3         R          = p.orientation.toRotationMatrix();
+		const Mat3         M          = R * Vec3(0.25, 0.09, 0.04).asDiagonal() * R.transpose(); // R diag(a^2) R^T
+		const double       h          = std::sqrt(n.dot(M * n));                                 // support function along n
+		const Vec3         planePoint = p.position - (h - 0.01) * n + 0.7 * n.unitOrthogonal();
+		const ContactPoint c          = superellipsoidPlane(e, p, planePoint, n);
 		EXPECT_TRUE(c.overlapping);
 		EXPECT_NEAR(c.depth, 0.01, 1e-13);
 		EXPECT_LT((c.contactPoint - (p.position - M * n / h)).norm(), 1e-13);
@@ -574,19 +581,19 @@ TEST(Plane, EllipsoidMatchesSupportFunctionClosedForm)
 
 TEST(Triangle, SphereFaceEdgeAndVertexMatchClosedForms)
 {
-	const double      r = 0.5;
+	const double      r    = 0.5;
 	const ShapeParams ball = sphere(r);
 	const Vec3        v0(0, 0, 0), v1(1, 0, 0), v2(0, 1, 0);
 	struct Case {
 		Vec3 centre, closest; // closest triangle point to the centre
 	};
 	const Case cases[] = {
-		{ Vec3(0.2, 0.2, 0.4), Vec3(0.2, 0.2, 0) },     // face, front
-		{ Vec3(0.3, 0.1, -0.45), Vec3(0.3, 0.1, 0) },   // face, back side
-		{ Vec3(0.5, -0.3, 0.2), Vec3(0.5, 0, 0) },      // edge v0 v1
-		{ Vec3(0.7, 0.7, -0.1), Vec3(0.5, 0.5, 0) },    // edge v1 v2
-		{ Vec3(-0.3, -0.2, 0.1), v0 },                  // vertex
-		{ Vec3(1.2, -0.1, 0.25), v1 },                  // vertex
+		{ Vec3(0.2, 0.2, 0.4), Vec3(0.2, 0.2, 0) },   // face, front
+		{ Vec3(0.3, 0.1, -0.45), Vec3(0.3, 0.1, 0) }, // face, back side
+		{ Vec3(0.5, -0.3, 0.2), Vec3(0.5, 0, 0) },    // edge v0 v1
+		{ Vec3(0.7, 0.7, -0.1), Vec3(0.5, 0.5, 0) },  // edge v1 v2
+		{ Vec3(-0.3, -0.2, 0.1), v0 },                // vertex
+		{ Vec3(1.2, -0.1, 0.25), v1 },                // vertex
 	};
 	for (const Case& k : cases) {
 		const ContactPoint c    = superellipsoidTriangle(ball, pose(k.centre, Quat(0.6, 0.0, 0.8, 0.0)), v0, v1, v2);
@@ -628,7 +635,7 @@ TEST(Triangle, ContactIsContinuousAcrossAnEdge)
 		EXPECT_GT(faceSteps, 1000);
 		EXPECT_GT(edgeSteps, 1000);
 		EXPECT_LT(maxDepthRate, 1.01) << "s=" << s; // smooth: < 0.5; a jump of 1e-5 would show as 1
-		EXPECT_LT(maxNormalRate, 20) << "s=" << s; // smooth: < 5; a jump of 2e-4 would show as 20
+		EXPECT_LT(maxNormalRate, 20) << "s=" << s;  // smooth: < 5; a jump of 2e-4 would show as 20
 	}
 }
 
@@ -678,9 +685,9 @@ TEST(Triangle, SplitRectangleReportsTheMergedFaceContactOnce)
 	const Vec3   origin(0.2, -0.4, 1.1);
 	const auto   at = [&](double x, double y) { return Vec3(origin + placement * Vec3(x, y, 0)); };
 	const Vec3   v0 = at(-1, -0.5), v1 = at(1, -0.5), v2 = at(1, 0.5), v3 = at(-1, 0.5);
-	const Vec3   up = placement * Vec3::UnitZ();
-	const Vec3   across = placement * Vec3(-1, 2, 0).normalized(); // perpendicular to the diagonal, in the plane
-	const double step   = 1e-4;
+	const Vec3   up        = placement * Vec3::UnitZ();
+	const Vec3   across    = placement * Vec3(-1, 2, 0).normalized(); // perpendicular to the diagonal, in the plane
+	const double step      = 1e-4;
 	int          faceSteps = 0, edgeSteps = 0;
 	for (const ShapeParams& q : { shape(0.3, 0.08, 0.06, 2, 2), shape(0.25, 0.1, 0.05, 8, 8), shape(0.3, 0.12, 0.06, 4, 10) })
 		for (const double tilt : { 0.3, 0.8, 1.3 })
@@ -691,26 +698,28 @@ TEST(Triangle, SplitRectangleReportsTheMergedFaceContactOnce)
 					ContactPoint previous;
 					bool         hadPrevious = false;
 					for (int k = -2500; k <= 2500; ++k) {
-						const Pose         p = pose(crossing + k * step * across + height * up, orientation);
-						const ContactPoint a = superellipsoidTriangle(q, p, v0, v1, v2, 1u << 2), b = superellipsoidTriangle(q, p, v0, v2, v3, 1u << 0);
+						const Pose         p  = pose(crossing + k * step * across + height * up, orientation);
+						const ContactPoint a  = superellipsoidTriangle(q, p, v0, v1, v2, 1u << 2),
+						                   b  = superellipsoidTriangle(q, p, v0, v2, v3, 1u << 0);
 						const ContactPoint a0 = superellipsoidTriangle(q, p, v0, v1, v2), b0 = superellipsoidTriangle(q, p, v0, v2, v3);
-						const ContactPoint plane = superellipsoidPlane(q, p, v0, up);
+						const ContactPoint plane   = superellipsoidPlane(q, p, v0, up);
 						const ContactPoint& merged = psiAt(q, p, a0.point1) <= psiAt(q, p, b0.point1) ? a0 : b0;
 						ASSERT_TRUE(allFinite(a) && allFinite(b));
-						ASSERT_EQ(a.overlapping + b.overlapping, merged.overlapping ? 1 : 0) << "k=" << k << " merged depth " << merged.depth;
+						ASSERT_EQ(a.overlapping + b.overlapping, merged.overlapping ? 1 : 0)
+						        << "k=" << k << " merged depth " << merged.depth;
 						if (!merged.overlapping) {
 							hadPrevious = false;
 							continue;
 						}
 						const ContactPoint& c = a.overlapping ? a : b;
 						// the plane's deepest point, the support point scaled onto the plane, in the rectangle: a face contact
-						const Vec3   s       = plane.point2 - p.position;
-						const Vec3   inPlane = placement.conjugate() * (p.position + (p.position - v0).dot(up) / -s.dot(up) * s - origin);
-						const bool   face    = std::abs(inPlane.x()) < 1 - 1e-9 && std::abs(inPlane.y()) < 0.5 - 1e-9;
-						const double error   = std::abs(c.depth - (face ? plane.depth : merged.depth));
+						const Vec3 s       = plane.point2 - p.position;
+						const Vec3 inPlane = placement.conjugate() * (p.position + (p.position - v0).dot(up) / -s.dot(up) * s - origin);
+						const bool face    = std::abs(inPlane.x()) < 1 - 1e-9 && std::abs(inPlane.y()) < 0.5 - 1e-9;
+						const double error = std::abs(c.depth - (face ? plane.depth : merged.depth));
 						(face ? faceSteps : edgeSteps) += 1;
-						EXPECT_LT(error, 1e-12) << "k=" << k << (face ? " face" : " edge") << " depth " << c.depth << " merged " << merged.depth
-						                        << " relative deficit " << (merged.depth - c.depth) / merged.depth;
+						EXPECT_LT(error, 1e-12) << "k=" << k << (face ? " face" : " edge") << " depth " << c.depth << " merged "
+						                        << merged.depth << " relative deficit " << (merged.depth - c.depth) / merged.depth;
 						EXPECT_LT((c.normal - (face ? plane.normal : merged.normal)).norm(), 1e-9) << "k=" << k;
 						// continuous across the diagonal: the depth varies at most like the translation (a jump shows as 2)
 						if (hadPrevious) {
@@ -739,7 +748,8 @@ TEST(Triangle, SplitSquareTiesGoToOneFacet)
 				const double       t = i / 100.0; // beyond the corner (1, 1) from t = 1 on
 				const Pose         p = pose(Vec3(t, t, 0.9 * q.halfLengths.z()), diagonal);
 				const ContactPoint a = superellipsoidTriangle(q, p, v0, v1, v2, 1u << 2);
-				const ContactPoint b = flipped ? superellipsoidTriangle(q, p, v2, v0, v3, 1u << 0) : superellipsoidTriangle(q, p, v0, v2, v3, 1u << 0);
+				const ContactPoint b
+				        = flipped ? superellipsoidTriangle(q, p, v2, v0, v3, 1u << 0) : superellipsoidTriangle(q, p, v0, v2, v3, 1u << 0);
 				const ContactPoint alone = superellipsoidTriangle(q, p, v0, v1, v2);
 				EXPECT_EQ(a.overlapping + b.overlapping, alone.overlapping ? 1 : 0) << "t=" << t << " flipped " << flipped;
 				if (a.overlapping || b.overlapping) {
@@ -758,8 +768,8 @@ TEST(Box, LargeBoxActsAsThePlaneOfItsNearestFace)
 	const Vec3        boxCentre(1, 2, 3), half(10, 10, 1);
 	const Mat3        B = boxOrientation.toRotationMatrix();
 	for (int k = 0; k < 50; ++k) {
-		const Pose p = pose(boxCentre + B * Vec3(uniform(rng, -5, 5), uniform(rng, -5, 5), 1 + uniform(rng, -0.1, 0.3)), randomRotation(rng));
-		const ContactPoint box   = superellipsoidBox(q, p, boxCentre, boxOrientation, half);
+		const Pose         p   = pose(boxCentre + B * Vec3(uniform(rng, -5, 5), uniform(rng, -5, 5), 1 + uniform(rng, -0.1, 0.3)), randomRotation(rng));
+		const ContactPoint box = superellipsoidBox(q, p, boxCentre, boxOrientation, half);
 		const ContactPoint plane = superellipsoidPlane(q, p, boxCentre + B * Vec3(0, 0, 1), B.col(2));
 		EXPECT_EQ(box.overlapping, plane.overlapping);
 		EXPECT_NEAR(box.depth, plane.depth, 1e-12);
@@ -787,17 +797,17 @@ TEST(Box, SphereAtFacesEdgesAndCornersMatchesTheClosestPoint)
 {
 	// A sphere against a box: the deepest box point is the box point closest to the centre (the centre clamped to the
 	// box in its frame), depth = r - distance, including the gaps diagonal to an edge or a corner.
-	const double      r = 0.25;
-	const Quat        boxOrientation(Eigen::AngleAxisd(0.4, Vec3(1, 2, -1).normalized()));
-	const Vec3        boxCentre(0.5, -1, 2), half(1, 0.6, 0.3);
-	const Mat3        B = boxOrientation.toRotationMatrix();
-	const Vec3 local[] = {
-		Vec3(0.3, -0.2, 0.5),    // face
-		Vec3(1.1, 0.2, 0.4),     // edge, overlapping
-		Vec3(1.2, -0.7, 0.0),    // edge, overlapping
-		Vec3(1.2, 0.8, 0.1),     // edge: each face plane alone is penetrated by 0.05, the edge is 0.283 away: a gap
-		Vec3(-1.15, -0.7, -0.4), // corner, overlapping
-		Vec3(1.16, 0.76, 0.46),  // corner: a gap, each face plane penetrated by 0.09
+	const double r = 0.25;
+	const Quat   boxOrientation(Eigen::AngleAxisd(0.4, Vec3(1, 2, -1).normalized()));
+	const Vec3   boxCentre(0.5, -1, 2), half(1, 0.6, 0.3);
+	const Mat3   B       = boxOrientation.toRotationMatrix();
+	const Vec3   local[] = {
+		  Vec3(0.3, -0.2, 0.5),    // face
+		  Vec3(1.1, 0.2, 0.4),     // edge, overlapping
+		  Vec3(1.2, -0.7, 0.0),    // edge, overlapping
+		  Vec3(1.2, 0.8, 0.1),     // edge: each face plane alone is penetrated by 0.05, the edge is 0.283 away: a gap
+		  Vec3(-1.15, -0.7, -0.4), // corner, overlapping
+		  Vec3(1.16, 0.76, 0.46),  // corner: a gap, each face plane penetrated by 0.09
 	};
 	for (const Vec3& x : local) {
 		const Vec3         closest = x.cwiseMax(-half).cwiseMin(half);
@@ -816,11 +826,11 @@ TEST(Box, NoContactAcrossTheGapBeyondAnEdgeOrCorner)
 {
 	// Blocky and elongated particles placed beyond an edge or a corner, each within reach of the face planes: overlapping
 	// exactly when a sampled point of the box surface is inside the particle (up to the sampling resolution).
-	std::mt19937      rng(14);
-	const Quat        boxOrientation(Eigen::AngleAxisd(-0.3, Vec3(2, 1, 1).normalized()));
-	const Vec3        boxCentre(-1, 0.5, 0.2), half(0.8, 0.5, 0.4);
-	const Mat3        B = boxOrientation.toRotationMatrix();
-	int               gaps = 0, contacts = 0, gapsWithinFaceReach = 0;
+	std::mt19937 rng(14);
+	const Quat   boxOrientation(Eigen::AngleAxisd(-0.3, Vec3(2, 1, 1).normalized()));
+	const Vec3   boxCentre(-1, 0.5, 0.2), half(0.8, 0.5, 0.4);
+	const Mat3   B    = boxOrientation.toRotationMatrix();
+	int          gaps = 0, contacts = 0, gapsWithinFaceReach = 0;
 	for (int k = 0; k < 300; ++k) {
 		const ShapeParams q = k % 2 ? shape(0.3, 0.15, 0.1, uniform(rng, 2, 10), uniform(rng, 2, 10)) : randomShape(rng, 0.3);
 		Vec3              x;
@@ -836,7 +846,8 @@ TEST(Box, NoContactAcrossTheGapBeyondAnEdgeOrCorner)
 		double leastFacePenetration = std::numeric_limits<double>::infinity(); // the old rule: the box as its nearest face's plane
 		for (int i = 0; i < 3; ++i)
 			for (const double sign : { 1.0, -1.0 })
-				leastFacePenetration = std::min(leastFacePenetration, superellipsoidPlane(q, p, boxCentre + sign * half[i] * B.col(i), sign * B.col(i)).depth);
+				leastFacePenetration = std::min(
+				        leastFacePenetration, superellipsoidPlane(q, p, boxCentre + sign * half[i] * B.col(i), sign * B.col(i)).depth);
 		gapsWithinFaceReach += !c.overlapping && leastFacePenetration > 0;
 		// The deepest box point is at least as deep as every sampled one. A face contact is the plane contact, whose
 		// deepest point, the minimiser of psi over the plane, is the support point scaled towards the centre.
@@ -906,16 +917,16 @@ TEST(Box, ContactIsContinuousFromFaceOverEdgeToCorner)
 		EXPECT_GT(cornerSteps, 200) << "s=" << s;
 		RecordProperty("boxPathMaxDepthRate_s" + std::to_string(int(s)), std::to_string(maxDepthRate));
 		RecordProperty("boxPathMaxNormalRate_s" + std::to_string(int(s)), std::to_string(maxNormalRate));
-		EXPECT_LT(maxDepthRate, 2) << "s=" << s; // smooth: < 1.2 (the curvature of blocky shapes); a jump of 2e-5 shows as 2
+		EXPECT_LT(maxDepthRate, 2) << "s=" << s;   // smooth: < 1.2 (the curvature of blocky shapes); a jump of 2e-5 shows as 2
 		EXPECT_LT(maxNormalRate, 50) << "s=" << s; // a jump of 5e-4 would show as 50
 	}
 }
 
 TEST(Box, RandomPosesIncludingInsideStayFinite)
 {
-	std::mt19937      rng(15);
-	const Vec3        half(0.7, 0.4, 0.2);
-	const Quat        boxOrientation(Eigen::AngleAxisd(1.0, Vec3(1, 1, 1).normalized()));
+	std::mt19937 rng(15);
+	const Vec3   half(0.7, 0.4, 0.2);
+	const Quat   boxOrientation(Eigen::AngleAxisd(1.0, Vec3(1, 1, 1).normalized()));
 	for (int k = 0; k < 3000; ++k) {
 		const ShapeParams q = randomShape(rng, 0.4);
 		Vec3              x(uniform(rng, -1.5, 1.5), uniform(rng, -1.2, 1.2), uniform(rng, -1, 1));
@@ -934,9 +945,9 @@ TEST(Box, RandomPosesIncludingInsideStayFinite)
 TEST(Hertz, SpheresEllipsoidAndFlatClosedForms)
 {
 	const double      r1 = 0.5, r2 = 0.2, depth = 1e-4;
-	const Vec3        n = Vec3(1, 2, -2).normalized();
-	const Pose        p1 = pose(Vec3(0.1, 0.2, 0.3), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitY())));
-	const Pose        p2 = pose(p1.position + (r1 + r2) * n);
+	const Vec3        n     = Vec3(1, 2, -2).normalized();
+	const Pose        p1    = pose(Vec3(0.1, 0.2, 0.3), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitY())));
+	const Pose        p2    = pose(p1.position + (r1 + r2) * n);
 	const Vec3        touch = p1.position + r1 * n;
 	const ShapeParams s1 = sphere(r1), s2 = sphere(r2);
 	const PlacedShape b1 { &s1, p1.orientation }, b2 { &s2, p2.orientation };
@@ -948,13 +959,13 @@ TEST(Hertz, SpheresEllipsoidAndFlatClosedForms)
 	EXPECT_EQ(contactHertzRadii(K1, K2, n, depth, 0.3, b1, &b2).forceRadius, 0.3);
 	// rotated ellipsoid at the end of its a axis on a flat: principal curvatures a/b^2, a/c^2, Hertz's elliptical solution
 	const double      a = 0.6, b = 0.3, c = 0.2;
-	const ShapeParams e = shape(a, b, c, 2, 2);
-	const Pose        pe = pose(Vec3(1, 1, 1), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized())));
-	const Vec3        axis = pe.orientation * Vec3::UnitX();
-	const Vec3        tip = pe.position + a * axis * (1 + 1e-9); // slightly off the surface: projected back
-	const Mat3        Ke = globalCurvature(e, pe, tip);
+	const ShapeParams e        = shape(a, b, c, 2, 2);
+	const Pose        pe       = pose(Vec3(1, 1, 1), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized())));
+	const Vec3        axis     = pe.orientation * Vec3::UnitX();
+	const Vec3        tip      = pe.position + a * axis * (1 + 1e-9); // slightly off the surface: projected back
+	const Mat3        Ke       = globalCurvature(e, pe, tip);
 	const HertzRadii  expected = ellipticalHertz(a / (b * b), a / (c * c), depth, 1e300, 1e300);
-	const HertzRadii  got = contactHertzRadii(Ke, Mat3::Zero(), axis, depth, 1e-6, { &e, pe.orientation });
+	const HertzRadii  got      = contactHertzRadii(Ke, Mat3::Zero(), axis, depth, 1e-6, { &e, pe.orientation });
 	EXPECT_NEAR(got.forceRadius / expected.forceRadius, 1, 1e-7);
 	EXPECT_NEAR(got.contactRadius / expected.contactRadius, 1, 1e-7);
 	EXPECT_NEAR((pe.orientation * Vec3::UnitY()).dot(Ke * (pe.orientation * Vec3::UnitY())), a / (b * b), 1e-7);
@@ -966,7 +977,7 @@ TEST(Hertz, FlatFacesAreBoundedByTheBodysWidth)
 	const ShapeParams block = shape(0.3, 0.2, 0.1, 8, 8);
 	const Quat        turn(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
 	const Vec3        down = -Vec3::UnitZ();
-	const Mat3        K = globalCurvature(block, pose(Vec3::Zero(), turn), Vec3(0, 0, -0.1));
+	const Mat3        K    = globalCurvature(block, pose(Vec3::Zero(), turn), Vec3(0, 0, -0.1));
 	EXPECT_LT(K.norm(), 1e-9);
 	for (double depth : { 1e-5, 1e-4 }) {
 		const HertzRadii r = contactHertzRadii(K, Mat3::Zero(), down, depth, 1e-6, { &block, turn });
@@ -978,7 +989,7 @@ TEST(Hertz, FlatFacesAreBoundedByTheBodysWidth)
 	// the narrower of two bodies bounds the contact
 	const ShapeParams narrow = shape(0.05, 0.05, 0.1, 8, 8);
 	const PlacedShape other { &narrow, turn };
-	const HertzRadii  both = contactHertzRadii(K, Mat3::Zero(), down, 1e-4, 1e-6, { &block, turn }, &other);
+	const HertzRadii  both     = contactHertzRadii(K, Mat3::Zero(), down, 1e-4, 1e-6, { &block, turn }, &other);
 	const HertzRadii  expected = ellipticalHertz(1e-4 / 0.0025, 1e-4 / 0.0025, 1e-4, 1e300, 1e300);
 	EXPECT_NEAR(both.forceRadius / expected.forceRadius, 1, 1e-9);
 }
@@ -990,16 +1001,16 @@ TEST(Hertz, EllipsoidPairsOfAspectOneToFiveMatchTheEllipticalSolution)
 	// principal relative curvatures (parallel: 2 b/a^2 and 2/b; crossed: b/a^2 + 1/b in both directions)
 	const double b = 0.01, depth = 1e-5;
 	for (double aspect : { 1.0, 2.0, 3.0, 5.0 }) {
-		const double      a = aspect * b;
-		const ShapeParams e = shape(a, b, b, 2, 2);
-		const Vec3        n = Vec3::UnitZ();
+		const double      a     = aspect * b;
+		const ShapeParams e     = shape(a, b, b, 2, 2);
+		const Vec3        n     = Vec3::UnitZ();
 		const Pose        lower = pose(Vec3(0, 0, -b)), parallel = pose(Vec3(0, 0, b));
 		const Pose        crossed = pose(Vec3(0, 0, b), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ())));
-		const Mat3        K1 = globalCurvature(e, lower, Vec3::Zero());
+		const Mat3        K1      = globalCurvature(e, lower, Vec3::Zero());
 		for (const bool cross : { false, true }) {
 			const Pose&       upper = cross ? crossed : parallel;
 			const PlacedShape body1 { &e, lower.orientation }, body2 { &e, upper.orientation };
-			const HertzRadii  got = contactHertzRadii(K1, globalCurvature(e, upper, Vec3::Zero()), n, depth, 1e-9, body1, &body2);
+			const HertzRadii  got      = contactHertzRadii(K1, globalCurvature(e, upper, Vec3::Zero()), n, depth, 1e-9, body1, &body2);
 			const HertzRadii  expected = cross ? ellipticalHertz(b / (a * a) + 1 / b, b / (a * a) + 1 / b, depth, 1e300, 1e300)
 			                                   : ellipticalHertz(2 * b / (a * a), 2 / b, depth, 1e300, 1e300);
 			EXPECT_NEAR(got.forceRadius / expected.forceRadius, 1, 1e-9) << aspect << (cross ? " crossed" : " parallel");

@@ -22,8 +22,8 @@ ShapeParams shape(double a, double b, double c, double s1, double s2) { return {
 // A spread of valid shapes: sphere, ellipsoid, mixed indices, near-box, and millimetre size.
 std::vector<ShapeParams> testShapes()
 {
-	return { shape(1, 1, 1, 2, 2),   shape(2, 1, 0.7, 2, 2), shape(2, 1, 0.7, 3, 5),     shape(1, 1, 1, 10, 10),
-		     shape(0.5, 1.5, 1, 2, 6), shape(1, 2, 0.5, 7, 2), shape(3e-3, 1e-3, 2e-3, 4, 2.5) };
+	return { shape(1, 1, 1, 2, 2),     shape(2, 1, 0.7, 2, 2), shape(2, 1, 0.7, 3, 5),         shape(1, 1, 1, 10, 10),
+		 shape(0.5, 1.5, 1, 2, 6), shape(1, 2, 0.5, 7, 2), shape(3e-3, 1e-3, 2e-3, 4, 2.5) };
 }
 
 // Barr's formula written out directly (the reference the library is checked against): F + 1, kept apart from F to
@@ -31,8 +31,7 @@ std::vector<ShapeParams> testShapes()
 double referenceFPlusOne(const ShapeParams& p, const Vec3& x)
 {
 	const Vec3& h = p.halfLengths;
-	return std::pow(std::pow(std::abs(x[0] / h[0]), p.s2) + std::pow(std::abs(x[1] / h[1]), p.s2), p.s1 / p.s2)
-	        + std::pow(std::abs(x[2] / h[2]), p.s1);
+	return std::pow(std::pow(std::abs(x[0] / h[0]), p.s2) + std::pow(std::abs(x[1] / h[1]), p.s2), p.s1 / p.s2) + std::pow(std::abs(x[2] / h[2]), p.s1);
 }
 
 double referenceF(const ShapeParams& p, const Vec3& x) { return referenceFPlusOne(p, x) - 1; }
@@ -72,7 +71,8 @@ std::vector<Vec3> randomSurfacePoints(const ShapeParams& p, int count, unsigned 
 	std::mt19937                     rng(seed);
 	std::normal_distribution<double> normal;
 	std::vector<Vec3>                points;
-	for (int i = 0; i < count; ++i) points.push_back(referenceSurfacePointAlong(p, Vec3(normal(rng), normal(rng), normal(rng))));
+	for (int i = 0; i < count; ++i)
+		points.push_back(referenceSurfacePointAlong(p, Vec3(normal(rng), normal(rng), normal(rng))));
 	return points;
 }
 
@@ -100,10 +100,7 @@ Quat randomRotation(std::mt19937& rng)
 
 // Finite-difference step: small against the shape, and against the distance to the nearest coordinate plane, where
 // the higher derivatives of |x|^s grow.
-double finiteDifferenceStep(const ShapeParams& p, const Vec3& x)
-{
-	return std::min(1e-7 * p.halfLengths.maxCoeff(), 1e-3 * x.cwiseAbs().minCoeff());
-}
+double finiteDifferenceStep(const ShapeParams& p, const Vec3& x) { return std::min(1e-7 * p.halfLengths.maxCoeff(), 1e-3 * x.cwiseAbs().minCoeff()); }
 
 double parallelism(const Vec3& u, const Vec3& v) { return u.normalized().dot(v.normalized()); }
 
@@ -120,7 +117,8 @@ TEST(Validation, RejectsEachBadInputKindWithMessage)
 {
 	const auto expectMessage = [](const std::string& message, const std::vector<std::string>& parts) {
 		EXPECT_FALSE(message.empty());
-		for (const std::string& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message << " lacks " << part;
+		for (const std::string& part : parts)
+			EXPECT_NE(message.find(part), std::string::npos) << message << " lacks " << part;
 	};
 	const double nan = std::nan(""), inf = INFINITY;
 	expectMessage(validationError(Vec3(0, 1, 1), 2, 2), { "a", "0", "> 0" });
@@ -140,17 +138,18 @@ TEST(Validation, RejectsEachBadInputKindWithMessage)
 
 TEST(MassProperties, SphereClosedForm)
 {
-	const double r = 0.3, rho = 2500;
+	const double      r = 0.3, rho = 2500;
 	const ShapeParams p = shape(r, r, r, 2, 2);
 	const double      m = rho * 4.0 / 3 * pi * r * r * r;
 	EXPECT_NEAR(volume(p), 4.0 / 3 * pi * r * r * r, 1e-13);
 	const Vec3 I = principalInertia(p, rho);
-	for (int i = 0; i < 3; ++i) EXPECT_NEAR(I[i], 0.4 * m * r * r, 1e-12 * m * r * r);
+	for (int i = 0; i < 3; ++i)
+		EXPECT_NEAR(I[i], 0.4 * m * r * r, 1e-12 * m * r * r);
 }
 
 TEST(MassProperties, EllipsoidClosedForm)
 {
-	const double a = 2, b = 1, c = 0.7, rho = 3;
+	const double      a = 2, b = 1, c = 0.7, rho = 3;
 	const ShapeParams p = shape(a, b, c, 2, 2);
 	const double      m = rho * 4.0 / 3 * pi * a * b * c;
 	EXPECT_NEAR(volume(p), 4.0 / 3 * pi * a * b * c, 1e-12);
@@ -164,8 +163,7 @@ TEST(MassProperties, EllipsoidClosedForm)
 // int_{sum |x_i|^p <= 1} prod |x_i|^(alpha_i - 1) = 2^3 prod Gamma(alpha_i/p) / (p^3 Gamma(1 + sum alpha_i / p)).
 double dirichletIntegral(double p, const Vec3& alpha)
 {
-	return 8 * std::tgamma(alpha[0] / p) * std::tgamma(alpha[1] / p) * std::tgamma(alpha[2] / p)
-	        / (p * p * p * std::tgamma(1 + alpha.sum() / p));
+	return 8 * std::tgamma(alpha[0] / p) * std::tgamma(alpha[1] / p) * std::tgamma(alpha[2] / p) / (p * p * p * std::tgamma(1 + alpha.sum() / p));
 }
 
 TEST(MassProperties, EqualIndicesMatchLpBallDirichletIntegrals)
@@ -228,7 +226,8 @@ TEST(MassProperties, MonteCarloVolumeAndMomentsForMixedIndices)
 		const Eigen::Vector4d stdErr = ((sumSq / samples - mean.cwiseAbs2()) / samples).cwiseSqrt();
 		const Vec3            I      = principalInertia(p, 1);
 		const Eigen::Vector4d computed(volume(p), I[0], I[1], I[2]);
-		for (int k = 0; k < 4; ++k) EXPECT_NEAR(computed[k], mean[k], 5 * stdErr[k]) << "quantity " << k << " s1=" << p.s1;
+		for (int k = 0; k < 4; ++k)
+			EXPECT_NEAR(computed[k], mean[k], 5 * stdErr[k]) << "quantity " << k << " s1=" << p.s1;
 	}
 }
 
@@ -259,9 +258,9 @@ TEST(Potential, GradientsMatchFiniteDifferencesOfBarrFormula)
 {
 	for (const ShapeParams& p : testShapes()) {
 		for (const Vec3& x : randomProbePoints(p, 300, 2)) {
-			const double h = finiteDifferenceStep(p, x);
-			const Vec3 gF   = finiteDifferenceGradient([&](const Vec3& y) { return referenceF(p, y); }, x, h);
-			const Vec3 gPsi = finiteDifferenceGradient([&](const Vec3& y) { return referencePsi(p, y); }, x, h);
+			const double h    = finiteDifferenceStep(p, x);
+			const Vec3   gF   = finiteDifferenceGradient([&](const Vec3& y) { return referenceF(p, y); }, x, h);
+			const Vec3   gPsi = finiteDifferenceGradient([&](const Vec3& y) { return referencePsi(p, y); }, x, h);
 			EXPECT_LT((insideOutsideGradient(p, x) - gF).norm(), 1e-6 * (1 + gF.norm())) << x.transpose();
 			EXPECT_LT((scaledPotential(p, x).gradient - gPsi).norm(), 1e-6 * gPsi.norm()) << x.transpose();
 		}
@@ -272,9 +271,9 @@ TEST(Potential, HessianMatchesFiniteDifferencesOfGradient)
 {
 	for (const ShapeParams& p : testShapes()) {
 		for (const Vec3& x : randomProbePoints(p, 300, 3)) {
-			const double h = finiteDifferenceStep(p, x);
-			const Mat3 H  = scaledPotential(p, x).hessian;
-			const Mat3 fd = finiteDifferenceJacobian([&](const Vec3& y) { return scaledPotential(p, y).gradient; }, x, h);
+			const double h  = finiteDifferenceStep(p, x);
+			const Mat3   H  = scaledPotential(p, x).hessian;
+			const Mat3   fd = finiteDifferenceJacobian([&](const Vec3& y) { return scaledPotential(p, y).gradient; }, x, h);
 			EXPECT_LT((H - fd).norm(), 1e-5 * H.norm()) << "s1=" << p.s1 << " s2=" << p.s2 << " x=" << x.transpose();
 			EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
 		}
@@ -306,7 +305,7 @@ TEST(Potential, FiniteAndContinuousOnCoordinatePlanesAndAxes)
 	for (const ShapeParams& p : testShapes()) {
 		const Vec3 h = p.halfLengths;
 		// On a plane / axis versus a hair off it. The z-axis Hessian is direction-dependent when s1 = 2 < s2.
-		const bool zAxisHessianContinuous = p.s1 > 2 || p.s2 == 2;
+		const bool                               zAxisHessianContinuous = p.s1 > 2 || p.s2 == 2;
 		const std::vector<std::pair<Vec3, Vec3>> pairs {
 			{ Vec3(0, 0.5 * h[1], 0.6 * h[2]), Vec3(1e-9 * h[0], 0.5 * h[1], 0.6 * h[2]) },
 			{ Vec3(0.4 * h[0], 0, 0.7 * h[2]), Vec3(0.4 * h[0], -1e-9 * h[1], 0.7 * h[2]) },
@@ -348,17 +347,19 @@ TEST(Potential, OutwardNormalIsUnitAndAlongGradient)
 TEST(SupportPoint, OnSurfaceNormalAlongDirectionAndMaximal)
 {
 	for (const ShapeParams& p : testShapes()) {
-		const std::vector<Vec3> surface = randomSurfacePoints(p, 20000, 6);
-		std::vector<Vec3>       dirs { Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(1, -1, 0), Vec3(0, 2, 3), Vec3(-1, 0, 1e-12) };
-		std::mt19937            rng(7);
+		const std::vector<Vec3>          surface = randomSurfacePoints(p, 20000, 6);
+		std::vector<Vec3>                dirs { Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(1, -1, 0), Vec3(0, 2, 3), Vec3(-1, 0, 1e-12) };
+		std::mt19937                     rng(7);
 		std::normal_distribution<double> normal;
-		for (int i = 0; i < 100; ++i) dirs.emplace_back(normal(rng), normal(rng), normal(rng));
+		for (int i = 0; i < 100; ++i)
+			dirs.emplace_back(normal(rng), normal(rng), normal(rng));
 		for (const Vec3& d : dirs) {
 			const Vec3 s = supportPoint(p, 5.0 * d);
 			EXPECT_LT(std::abs(referenceF(p, s)), 1e-10) << d.transpose();
 			EXPECT_NEAR(parallelism(outwardNormal(p, s), d), 1, 1e-10) << d.transpose();
 			double best = -INFINITY;
-			for (const Vec3& y : surface) best = std::max(best, d.dot(y));
+			for (const Vec3& y : surface)
+				best = std::max(best, d.dot(y));
 			EXPECT_GE(d.dot(s), best - 1e-12 * p.halfLengths.maxCoeff()) << d.transpose();
 		}
 	}
@@ -383,11 +384,12 @@ TEST(SupportPoint, AxisDirectionsAndSphereClosedForm)
 TEST(Aabb, EllipsoidClosedForm)
 {
 	// Rotated ellipsoid: half-extent along global k is sqrt(sum_j (R_kj h_j)^2).
-	const ShapeParams p = shape(2, 1, 0.7, 2, 2);
-	const Quat        q = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, -0.5).normalized()));
-	const Mat3        R = q.toRotationMatrix();
+	const ShapeParams p       = shape(2, 1, 0.7, 2, 2);
+	const Quat        q       = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, -0.5).normalized()));
+	const Mat3        R       = q.toRotationMatrix();
 	const Vec3        extents = aabbHalfExtents(p, q);
-	for (int k = 0; k < 3; ++k) EXPECT_NEAR(extents[k], R.row(k).transpose().cwiseProduct(p.halfLengths).norm(), 1e-14);
+	for (int k = 0; k < 3; ++k)
+		EXPECT_NEAR(extents[k], R.row(k).transpose().cwiseProduct(p.halfLengths).norm(), 1e-14);
 }
 
 TEST(Aabb, ContainsAndTouchesDenseSamplesUnderRandomRotations)
@@ -400,7 +402,8 @@ TEST(Aabb, ContainsAndTouchesDenseSamplesUnderRandomRotations)
 			const Mat3 R       = q.toRotationMatrix();
 			const Vec3 extents = aabbHalfExtents(p, q);
 			Vec3       maxAbs  = Vec3::Zero();
-			for (const Vec3& y : surface) maxAbs = maxAbs.cwiseMax((R * y).cwiseAbs());
+			for (const Vec3& y : surface)
+				maxAbs = maxAbs.cwiseMax((R * y).cwiseAbs());
 			const double scale = p.halfLengths.maxCoeff();
 			for (int k = 0; k < 3; ++k) {
 				EXPECT_GE(extents[k], maxAbs[k] - 1e-12 * scale);
@@ -424,17 +427,23 @@ double zoomedMaxRadius(const ShapeParams& p)
 	};
 	double lo0 = 0, hi0 = pi / 2, lo1 = 0, hi1 = pi / 2, best = 0;
 	for (int level = 0; level < 8; ++level) {
-		constexpr int n = 120;
+		constexpr int n  = 120;
 		double        bt = 0, bp = 0;
 		for (int i = 0; i <= n; ++i)
 			for (int j = 0; j <= n; ++j) {
 				const double t = lo0 + (hi0 - lo0) * i / n, ph = lo1 + (hi1 - lo1) * j / n, r = radiusAt(t, ph);
-				if (r > best) { best = r; bt = t; bp = ph; }
+				if (r > best) {
+					best = r;
+					bt   = t;
+					bp   = ph;
+				}
 			}
 		const double w0 = 4 * (hi0 - lo0) / n, w1 = 4 * (hi1 - lo1) / n;
 		if (bt == 0 && bp == 0 && level > 0) continue;
-		lo0 = std::max(0.0, bt - w0); hi0 = std::min(pi / 2, bt + w0);
-		lo1 = std::max(0.0, bp - w1); hi1 = std::min(pi / 2, bp + w1);
+		lo0 = std::max(0.0, bt - w0);
+		hi0 = std::min(pi / 2, bt + w0);
+		lo1 = std::max(0.0, bp - w1);
+		hi1 = std::min(pi / 2, bp + w1);
 	}
 	return best;
 }
@@ -444,7 +453,8 @@ TEST(BoundingRadius, ClosedFormsEllipsoidAndLpBallCorner)
 	EXPECT_NEAR(boundingRadius(shape(2, 1, 0.7, 2, 2)), 2, 1e-8);
 	EXPECT_NEAR(boundingRadius(shape(0.5, 0.5, 0.5, 2, 2)), 0.5, 1e-9);
 	// l_p ball, p > 2: farthest points are the corners (t, t, t), 3 t^p = 1.
-	for (double s : { 3.0, 10.0 }) EXPECT_NEAR(boundingRadius(shape(1, 1, 1, s, s)), std::sqrt(3.0) * std::pow(3, -1 / s), 1e-8);
+	for (double s : { 3.0, 10.0 })
+		EXPECT_NEAR(boundingRadius(shape(1, 1, 1, s, s)), std::sqrt(3.0) * std::pow(3, -1 / s), 1e-8);
 }
 
 TEST(BoundingRadius, NeverBelowSamplesAndTightAgainstZoomedSearch)
@@ -455,7 +465,8 @@ TEST(BoundingRadius, NeverBelowSamplesAndTightAgainstZoomedSearch)
 	shapes.push_back(shape(1, 1.02, 0.3, 9, 9));
 	for (const ShapeParams& p : shapes) {
 		const double R = boundingRadius(p);
-		for (const Vec3& y : randomSurfacePoints(p, 30000, 10)) ASSERT_GE(R, y.norm()) << "s1=" << p.s1;
+		for (const Vec3& y : randomSurfacePoints(p, 30000, 10))
+			ASSERT_GE(R, y.norm()) << "s1=" << p.s1;
 		const double reference = zoomedMaxRadius(p);
 		EXPECT_GE(R, reference) << "s1=" << p.s1 << " s2=" << p.s2;
 		EXPECT_LT(R, reference * (1 + 1e-6)) << "s1=" << p.s1 << " s2=" << p.s2;
@@ -466,9 +477,9 @@ TEST(BoundingRadius, NeverBelowSamplesAndTightAgainstZoomedSearch)
 
 TEST(Curvature, SpherePrincipalCurvaturesAreInverseRadius)
 {
-	const double      r = 0.25;
-	const ShapeParams p = shape(r, r, r, 2, 2);
-	const Vec3        x = r * Vec3(1, -2, 2).normalized();
+	const double                        r = 0.25;
+	const ShapeParams                   p = shape(r, r, r, 2, 2);
+	const Vec3                          x = r * Vec3(1, -2, 2).normalized();
 	Eigen::SelfAdjointEigenSolver<Mat3> eig(curvatureTensor(p, x));
 	EXPECT_NEAR(eig.eigenvalues()[0], 0, 1e-12);
 	EXPECT_NEAR(eig.eigenvalues()[1], 1 / r, 1e-12);
@@ -479,7 +490,7 @@ TEST(Curvature, SpherePrincipalCurvaturesAreInverseRadius)
 TEST(Curvature, EllipsoidAtAxisPolesClosedForm)
 {
 	const double      a = 2, b = 1, c = 0.7;
-	const ShapeParams p = shape(a, b, c, 2, 2);
+	const ShapeParams p   = shape(a, b, c, 2, 2);
 	const Mat3        atA = curvatureTensor(p, Vec3(a, 0, 0));
 	EXPECT_NEAR(atA(1, 1), a / (b * b), 1e-12);
 	EXPECT_NEAR(atA(2, 2), a / (c * c), 1e-12);
@@ -510,7 +521,7 @@ double sectionCurvature(const ShapeParams& p, const Vec3& x, const Vec3& n, cons
 	const auto offset = [&](double along) {
 		double lo = -0.5 * p.halfLengths.maxCoeff(), hi = 0.5 * p.halfLengths.maxCoeff();
 		for (int i = 0; i < 200; ++i) {
-			const double mid = 0.5 * (lo + hi);
+			const double mid                                       = 0.5 * (lo + hi);
 			(referenceF(p, x + along * t + mid * n) < 0 ? lo : hi) = mid;
 		}
 		return 0.5 * (lo + hi);
@@ -546,7 +557,8 @@ TEST(SurfacePoint, OnSurfaceAndAtExpectedPoles)
 	std::mt19937                           rng(12);
 	std::uniform_real_distribution<double> eta(-pi / 2, pi / 2), omega(-pi, pi);
 	for (const ShapeParams& p : testShapes()) {
-		for (int i = 0; i < 500; ++i) EXPECT_LT(std::abs(referenceF(p, surfacePoint(p, eta(rng), omega(rng)))), 1e-12);
+		for (int i = 0; i < 500; ++i)
+			EXPECT_LT(std::abs(referenceF(p, surfacePoint(p, eta(rng), omega(rng)))), 1e-12);
 		const Vec3& h = p.halfLengths;
 		EXPECT_LT((surfacePoint(p, 0, 0) - Vec3(h[0], 0, 0)).norm(), 1e-15);
 		EXPECT_LT((surfacePoint(p, 0, pi / 2) - Vec3(0, h[1], 0)).norm(), 1e-3 * h[1]); // cos(pi/2) != 0 in floating point

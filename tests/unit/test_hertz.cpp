@@ -34,10 +34,10 @@ struct GaussLegendre {
 				double p0 = 1, p1 = x; // P_0, P_1, recurrence up to P_n
 				for (int k = 2; k <= n; ++k) {
 					const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-					p0 = p1;
-					p1 = p2;
+					p0              = p1;
+					p1              = p2;
 				}
-				derivative     = n * (x * p1 - p0) / (x * x - 1);
+				derivative      = n * (x * p1 - p0) / (x * x - 1);
 				const double dx = p1 / derivative;
 				x -= dx;
 				if (std::abs(dx) < 1e-16) break;
@@ -91,7 +91,7 @@ Reference reference(double ratio)
 {
 	double lo = std::log(1e-9), hi = 0; // ln q
 	for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
-		const double mid = 0.5 * (lo + hi);
+		const double mid                                  = 0.5 * (lo + hi);
 		(referenceRatio(std::exp(mid)) > ratio ? lo : hi) = mid;
 	}
 	const double   q = std::exp(0.5 * (lo + hi)), e2 = 1 - q * q, A = 0.5;
@@ -103,10 +103,7 @@ Reference reference(double ratio)
 double relativeError(double value, double exact) { return std::abs(value / exact - 1); }
 
 // Force with the elliptical solution over the force with the geometric-mean radius R* = 1/sqrt(k1 k2), same depth.
-double forceRatioToGeometricMean(double k1, double k2)
-{
-	return std::sqrt(ellipticalHertz(k1, k2, 1e-6, inf, inf).forceRadius * std::sqrt(k1 * k2));
-}
+double forceRatioToGeometricMean(double k1, double k2) { return std::sqrt(ellipticalHertz(k1, k2, 1e-6, inf, inf).forceRadius * std::sqrt(k1 * k2)); }
 
 // ---------------------------------------------------------------- tests
 
@@ -142,9 +139,10 @@ TEST(EllipticalHertz, MatchesIndependentQuadrature)
 	for (double ratio : { 1.01, 1.5, 2.0, 4.0, 10.0, 25.0, 100.0, 1e4, 1e8, 1e12 }) {
 		const Reference ref = reference(ratio);
 		for (double k1 : { 1.0, 3.5e3 }) { // and scaled: radii ~ 1/k
-			const HertzRadii r = ellipticalHertz(k1, ratio * k1, 1e-9, inf, inf);
+			const HertzRadii r        = ellipticalHertz(k1, ratio * k1, 1e-9, inf, inf);
 			const double     errors[] = { relativeError(r.forceRadius * k1, ref.forceRadius),
-                                      relativeError(r.contactRadius * k1, ref.contactRadius), relativeError(r.axisRatio, ref.axisRatio) };
+				                      relativeError(r.contactRadius * k1, ref.contactRadius),
+				                      relativeError(r.axisRatio, ref.axisRatio) };
 			for (double error : errors) {
 				EXPECT_LT(error, 1e-6) << "B/A = " << ratio << ", k1 = " << k1;
 				worst = std::max(worst, error);
@@ -165,8 +163,10 @@ TEST(EllipticalHertz, DenseScanIsAccurateToInterpolationError)
 		const double     ratio = std::pow(1e12, (i - 0.37) / 120);
 		const Reference  ref   = reference(ratio);
 		const HertzRadii r     = ellipticalHertz(1, ratio, 1e-9, inf, inf);
-		worst = std::max({ worst, relativeError(r.forceRadius, ref.forceRadius), relativeError(r.contactRadius, ref.contactRadius),
-		                   relativeError(r.axisRatio, ref.axisRatio) });
+		worst                  = std::max({ worst,
+		                                    relativeError(r.forceRadius, ref.forceRadius),
+		                                    relativeError(r.contactRadius, ref.contactRadius),
+		                                    relativeError(r.axisRatio, ref.axisRatio) });
 	}
 	EXPECT_LT(worst, 1e-10);
 	std::printf("worst relative error over 120 B/A in [1, 1e12]: %.1e\n", worst);
@@ -196,8 +196,7 @@ TEST(EllipticalHertz, ElongatedBodiesAgainstGeometricMean)
 		EXPECT_NEAR(forceRatioToGeometricMean(along + around, around + along), 1, 1e-12);
 		// Against the independent reference at the same B/A (its F ratio is sqrt(forceRadius sqrt(B/A)) for k1 = 1).
 		EXPECT_NEAR(onFlat, std::sqrt(reference(aspect * aspect).forceRadius * aspect), 1e-8);
-		std::printf("aspect %g: F / F(R*) = %.5f, contact b/a = %.4f\n", aspect, onFlat,
-		            ellipticalHertz(along, around, 1e-6, inf, inf).axisRatio);
+		std::printf("aspect %g: F / F(R*) = %.5f, contact b/a = %.4f\n", aspect, onFlat, ellipticalHertz(along, around, 1e-6, inf, inf).axisRatio);
 	}
 	// The stated values: +3.98 % force for aspect 2 (B/A = 4), +21.20 % for aspect 5 (B/A = 25).
 	EXPECT_NEAR(forceRatioToGeometricMean(1, 4), 1.03980, 1e-5);
@@ -237,7 +236,7 @@ TEST(EllipticalHertz, BoundLeavesCurvedSurfacesAlone)
 TEST(EllipticalHertz, BoundIsContinuousWhereItSwitchesOn)
 {
 	// k1 = 2, width1 = 0.1: the bound acts from depth = k1 width1^2 = 0.02 on.
-	const double k1 = 2, k2 = 50, w1 = 0.1, onset = k1 * w1 * w1;
+	const double     k1 = 2, k2 = 50, w1 = 0.1, onset = k1 * w1 * w1;
 	const HertzRadii below = ellipticalHertz(k1, k2, onset * (1 - 1e-10), w1, inf);
 	const HertzRadii above = ellipticalHertz(k1, k2, onset * (1 + 1e-10), w1, inf);
 	EXPECT_LT(relativeError(above.forceRadius, below.forceRadius), 1e-9);

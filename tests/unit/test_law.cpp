@@ -47,7 +47,7 @@ double restitutionOf(const ContactParameters& p, int contacts, double dt)
 			k.effectiveMass     = mass;
 			k.dt                = dt;
 			k.parallelStiffness = (contacts - 1) * stiffness;
-			ContactHistory h;
+			ContactHistory      h;
 			const ContactForces f = contactForces(p, k, h);
 			force                 = contacts * f.normalForce.z();
 			stiffness             = f.normalStiffness;
@@ -62,12 +62,12 @@ double restitutionOf(const ContactParameters& p, int contacts, double dt)
 
 TEST(Law, HertzMindlinStiffnessesMatchClosedForms)
 {
-	ContactParameters       p = hertz(1);
-	ContactKinematics       k = approaching(1e-4, 0);
-	k.hertzRadius             = 0.02;
-	k.contactRadius           = 0.008;
-	ContactHistory          h;
-	const ContactForces     f = contactForces(p, k, h);
+	ContactParameters p = hertz(1);
+	ContactKinematics k = approaching(1e-4, 0);
+	k.hertzRadius       = 0.02;
+	k.contactRadius     = 0.008;
+	ContactHistory      h;
+	const ContactForces f = contactForces(p, k, h);
 	EXPECT_NEAR(f.normalForce.z(), 4.0 / 3.0 * 5e6 * std::sqrt(0.02) * std::pow(1e-4, 1.5), 1e-12);
 	EXPECT_NEAR(f.normalStiffness, 2 * 5e6 * std::sqrt(0.02 * 1e-4), 1e-6);
 	EXPECT_NEAR(f.shearStiffness, 8 * 2e6 * std::sqrt(0.008 * 1e-4), 1e-6);
@@ -102,7 +102,7 @@ TEST(Law, ParallelContactsShareOneDashpot)
 	ContactHistory    h;
 	const double      unshared = contactForces(linear, k, h).normalForce.z();
 	k.parallelStiffness        = 4e4;
-	const double      shared   = contactForces(linear, k, h).normalForce.z();
+	const double shared        = contactForces(linear, k, h).normalForce.z();
 	EXPECT_GT(unshared, shared); // less dashpot force with its share of the mass
 	const double elastic = 1e4 * 1e-4, dashpot = unshared - elastic;
 	EXPECT_NEAR(shared - elastic, dashpot / std::sqrt(5.0), 1e-12);
@@ -116,8 +116,8 @@ TEST(Law, ZeroStiffnessGivesNoForceAndNoNaN)
 	k.hertzRadius = k.contactRadius = 0;
 	for (double parallel : { 0.0, 1e4 }) {
 		k.parallelStiffness = parallel;
-		ContactHistory      h { Vec3(1e-3, 0, 0), Vec3::Zero() };
-		k.relativeVelocity  = Vec3(0.1, 0, -1);
+		ContactHistory h { Vec3(1e-3, 0, 0), Vec3::Zero() };
+		k.relativeVelocity    = Vec3(0.1, 0, -1);
 		const ContactForces f = contactForces(p, k, h);
 		EXPECT_TRUE(f.normalForce.allFinite() && f.shearForce.allFinite()) << parallel;
 		EXPECT_EQ(f.normalForce.norm(), 0);

@@ -8,8 +8,8 @@ double hertzDampingRatio(double e)
 {
 	if (e >= 1) return 0;
 	// Thornton et al. (2013), eq. (B7): alpha(e) as a degree-10 polynomial, then (B6).
-	static const double h[] = { -6.918798, -16.41105, 146.8049, -796.4559, 2928.711, -7206.864, 11494.29, -11342.18, 6276.757, -1489.915 };
-	double poly = 0;
+	static const double h[]  = { -6.918798, -16.41105, 146.8049, -796.4559, 2928.711, -7206.864, 11494.29, -11342.18, 6276.757, -1489.915 };
+	double              poly = 0;
 	for (int i = 9; i >= 0; --i)
 		poly = h[i] + e * poly;
 	const double alpha = e * poly;
@@ -59,7 +59,9 @@ namespace {
 		if (p.model == NormalModel::linear) return { p.normalStiffness * k.depth, p.normalStiffness, p.shearStiffness };
 		// Hertz: F = 4/3 E* sqrt(R*) delta^1.5 (elliptical contacts through R*), kn = dF/ddelta; Mindlin: ks = 8 G* sqrt(a b)
 		const double forceScale = std::sqrt(k.hertzRadius * k.depth);
-		return { 4.0 / 3.0 * p.effectiveYoung * forceScale * k.depth, 2 * p.effectiveYoung * forceScale, 8 * p.effectiveShear * std::sqrt(k.contactRadius * k.depth) };
+		return { 4.0 / 3.0 * p.effectiveYoung * forceScale * k.depth,
+			 2 * p.effectiveYoung * forceScale,
+			 8 * p.effectiveShear * std::sqrt(k.contactRadius * k.depth) };
 	}
 
 	// Elastic-plastic spring-dashpot rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at
@@ -81,18 +83,18 @@ namespace {
 
 ContactForces contactForces(const ContactParameters& p, const ContactKinematics& k, ContactHistory& history)
 {
-	ContactForces     out;
-	const Stiffness   s     = elasticStiffness(p, k);
-	const double      vn    = k.relativeVelocity.dot(k.normal); // < 0 when approaching
-	const Vec3        vs    = k.relativeVelocity - vn * k.normal;
+	ContactForces   out;
+	const Stiffness s  = elasticStiffness(p, k);
+	const double    vn = k.relativeVelocity.dot(k.normal); // < 0 when approaching
+	const Vec3      vs = k.relativeVelocity - vn * k.normal;
 	// Parallel dashpots 2 beta k_i sqrt(m / K) add up to 2 beta sqrt(m K), the damping of the group's stiffness K = sum k_i.
-	const double      mass  = k.parallelStiffness > 0 ? k.effectiveMass * s.kn / (s.kn + k.parallelStiffness) : k.effectiveMass;
-	const double      cn    = 2 * p.dampingNormal * std::sqrt(mass * s.kn);
-	const double      cs    = 2 * p.dampingShear * std::sqrt(mass * s.ks);
-	const double      fn    = std::max(0.0, s.normalForce - cn * vn); // no attraction from the dashpot
-	out.normalForce         = fn * k.normal;
-	out.normalStiffness     = s.kn;
-	out.shearStiffness      = s.ks;
+	const double mass   = k.parallelStiffness > 0 ? k.effectiveMass * s.kn / (s.kn + k.parallelStiffness) : k.effectiveMass;
+	const double cn     = 2 * p.dampingNormal * std::sqrt(mass * s.kn);
+	const double cs     = 2 * p.dampingShear * std::sqrt(mass * s.ks);
+	const double fn     = std::max(0.0, s.normalForce - cn * vn); // no attraction from the dashpot
+	out.normalForce     = fn * k.normal;
+	out.normalStiffness = s.kn;
+	out.shearStiffness  = s.ks;
 
 	// Incremental Mindlin no-slip shear with the current stiffness; Coulomb cap on the elastic part, damping while sticking.
 	history.elasticShearForce -= s.ks * vs * k.dt;

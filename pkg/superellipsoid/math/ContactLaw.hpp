@@ -34,23 +34,23 @@ struct ContactParameters {
 	double      shearStiffness { 0 };  // ks [N/m] (linear)
 	double      dampingNormal { 0 };   // damping ratios beta_n, beta_s [-]
 	double      dampingShear { 0 };
-	double      friction { 0 };        // Coulomb coefficient tan(phi) [-]
-	double      rollingFriction { 0 }; // rolling resistance coefficient mu_r [-]; 0 disables it
+	double      friction { 0 };                               // Coulomb coefficient tan(phi) [-]
+	double      rollingFriction { 0 };                        // rolling resistance coefficient mu_r [-]; 0 disables it
 	double      rollingDamping { recommendedRollingDamping }; // rolling dashpot ratio eta_r [-]
 };
 
 struct ContactKinematics {
-	double depth { 0 };                 // overlap [m], > 0
-	Vec3   normal { 0, 0, 1 };          // unit, body 1 -> body 2
-	double hertzRadius { 0 };           // equivalent radius R* [m]: normal force 4/3 E* sqrt(R*) depth^1.5, rolling radius
-	double contactRadius { 0 };         // contact ellipse's semi-axes a b = contactRadius depth [m]: shear stiffness 8 G* sqrt(a b)
-	double effectiveMass { 0 };         // m* [kg]
-	Vec3   relativeVelocity { 0, 0, 0 }; // at the contact point, body 2 - body 1 [m/s]
+	double depth { 0 };                         // overlap [m], > 0
+	Vec3   normal { 0, 0, 1 };                  // unit, body 1 -> body 2
+	double hertzRadius { 0 };                   // equivalent radius R* [m]: normal force 4/3 E* sqrt(R*) depth^1.5, rolling radius
+	double contactRadius { 0 };                 // contact ellipse's semi-axes a b = contactRadius depth [m]: shear stiffness 8 G* sqrt(a b)
+	double effectiveMass { 0 };                 // m* [kg]
+	Vec3   relativeVelocity { 0, 0, 0 };        // at the contact point, body 2 - body 1 [m/s]
 	Vec3   relativeAngularVelocity { 0, 0, 0 }; // body 2 - body 1 [rad/s]
-	double dt { 0 };                    // time step [s]
-	double rollingInertia { 0 };        // effective moment of inertia for relative rolling about the contact [kg m^2]
-	double parallelStiffness { 0 };     // normal stiffness of the other contacts between the same two bodies [N/m]: the
-	                                    // dashpots act in parallel, this one sees the share kn / (kn + parallel) of the mass
+	double dt { 0 };                            // time step [s]
+	double rollingInertia { 0 };                // effective moment of inertia for relative rolling about the contact [kg m^2]
+	double parallelStiffness { 0 };             // normal stiffness of the other contacts between the same two bodies [N/m]: the
+	                                            // dashpots act in parallel, this one sees the share kn / (kn + parallel) of the mass
 };
 
 // History carried by the contact between steps (already rotated into the current contact plane by the caller).
@@ -60,11 +60,11 @@ struct ContactHistory {
 };
 
 struct ContactForces {
-	Vec3   normalForce { 0, 0, 0 }; // on body 2 [N]
-	Vec3   shearForce { 0, 0, 0 };  // on body 2 [N]
+	Vec3   normalForce { 0, 0, 0 };   // on body 2 [N]
+	Vec3   shearForce { 0, 0, 0 };    // on body 2 [N]
 	Vec3   rollingMoment { 0, 0, 0 }; // on body 2 [N m]
-	double normalStiffness { 0 };   // tangent kn [N/m], for time-step estimates
-	double shearStiffness { 0 };    // ks [N/m]
+	double normalStiffness { 0 };     // tangent kn [N/m], for time-step estimates
+	double shearStiffness { 0 };      // ks [N/m]
 	bool   sliding { false };
 };
 

@@ -7,9 +7,9 @@
 // Deviation from the paper, for blocky shapes: normal = normalize(n1(P1) - n2(P2)) from the two outward surface normals,
 // depth = (P1 - P2) . normal, because P1 and P2 need not lie on a common normal (see superellipsoidPair).
 #include "ContactSolver.hpp"
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -55,8 +55,8 @@ namespace {
 			return Vec2(W(1, 1) * g[0] - W(0, 1) * g[1], W(0, 0) * g[1] - W(0, 1) * g[0]) / (W(0, 0) * W(1, 1) - W(0, 1) * W(0, 1));
 		// the longer row of W - eig[1] I is orthogonal to the eigenvector of eig[1] (no row: W is a multiple of I)
 		const Vec2   r0(W(0, 0) - eig[1], W(0, 1)), r1(W(0, 1), W(1, 1) - eig[1]);
-		const Vec2&  r     = r0.squaredNorm() >= r1.squaredNorm() ? r0 : r1;
-		const Vec2   v1    = r.squaredNorm() > 0 ? Vec2(Vec2(-r[1], r[0]).normalized()) : Vec2::UnitX();
+		const Vec2&  r  = r0.squaredNorm() >= r1.squaredNorm() ? r0 : r1;
+		const Vec2   v1 = r.squaredNorm() > 0 ? Vec2(Vec2(-r[1], r[0]).normalized()) : Vec2::UnitX();
 		const Vec2   v0(-v1[1], v1[0]);
 		const double floor = std::max(1e-2 * eig.cwiseAbs().maxCoeff(), minFloor);
 		return v0.dot(g) / floor * v0 + v1.dot(g) / (eig[1] > 0 ? eig[1] : floor) * v1;
@@ -103,14 +103,14 @@ namespace {
 	[[gnu::flatten]] PotentialsAt potentialsOnRay(const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3& y)
 	{
 		PotentialsAt p;
-		p.own              = scaledPotential(a, y);
-		const double G     = std::sqrt(p.own.value + 1);
-		p.point            = y / G;
-		p.own.value        = 0;
-		p.own.gradient    /= G;
-		p.other            = scaledPotential(b, toB.rotation * p.point + toB.offset);
-		p.other.gradient   = toB.rotation.transpose() * p.other.gradient;
-		p.other.hessian    = toB.rotation.transpose() * p.other.hessian * toB.rotation;
+		p.own          = scaledPotential(a, y);
+		const double G = std::sqrt(p.own.value + 1);
+		p.point        = y / G;
+		p.own.value    = 0;
+		p.own.gradient /= G;
+		p.other          = scaledPotential(b, toB.rotation * p.point + toB.offset);
+		p.other.gradient = toB.rotation.transpose() * p.other.gradient;
+		p.other.hessian  = toB.rotation.transpose() * p.other.hessian * toB.rotation;
 		return p;
 	}
 
@@ -129,8 +129,8 @@ namespace {
 
 	[[gnu::flatten]] TangentStep kktNewtonStep(const PotentialsAt& p, double maxStep)
 	{
-		const Vec3&  gA = p.own.gradient;
-		const Vec3&  gB = p.other.gradient;
+		const Vec3&  gA     = p.own.gradient;
+		const Vec3&  gB     = p.other.gradient;
 		const double gAnorm = gA.norm(), gBnorm = gB.norm();
 		const Vec3   n = gA / gAnorm;
 		TangentStep  s;
@@ -139,11 +139,11 @@ namespace {
 		const Vec2  g = T.transpose() * gB;
 		Mat2        W = T.transpose() * (p.other.hessian + s.lambda * p.own.hessian) * T;
 		W(0, 1) = W(1, 0) = 0.5 * (W(0, 1) + W(1, 0));
-		Vec2 d = -modifiedInverse(W, g, gBnorm / maxStep); // the floor bounds the step by maxStep along that eigenvector
+		Vec2 d            = -modifiedInverse(W, g, gBnorm / maxStep); // the floor bounds the step by maxStep along that eigenvector
 		if (!(d.norm() <= maxStep)) d *= maxStep / d.norm();
-		s.step         = T * d;
-		s.misalignment = gBnorm > 0 ? g.norm() / gBnorm : 0;
-		s.decrement    = -g.dot(d);
+		s.step           = T * d;
+		s.misalignment   = gBnorm > 0 ? g.norm() / gBnorm : 0;
+		s.decrement      = -g.dot(d);
 		const Vec3 turnA = p.own.hessian * s.step, turnB = p.other.hessian * s.step;
 		s.normalTurn = (turnA - turnA.dot(n) * n).norm() / gAnorm;
 		if (gBnorm > 0) {
@@ -195,7 +195,13 @@ namespace {
 
 	// `warm`: the guess is the previous step's solution.
 	DeepestPoint newtonDeepestPoint(
-	        const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3& guess, bool warm, double tolLength, const SolverSettings& settings)
+	        const ShapeParams&    a,
+	        const ShapeParams&    b,
+	        const RelativeFrame&  toB,
+	        const Vec3&           guess,
+	        bool                  warm,
+	        double                tolLength,
+	        const SolverSettings& settings)
 	{
 		const double maxStep = a.halfLengths.maxCoeff();
 		DeepestPoint r;
@@ -245,14 +251,15 @@ namespace {
 					}
 		const int kept = 2; // the two lowest: at a crossing of long bodies, the corner and end-face centre nearest the other
 		std::partial_sort(grid.begin(), grid.begin() + kept, grid.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
-		for (int n = 0; n < kept; ++n) starts.push_back(grid[n].second);
+		for (int n = 0; n < kept; ++n)
+			starts.push_back(grid[n].second);
 		return starts;
 	}
 
 	// The retries of deepestPoint after a failed first start (a separate function: the common path stays small). A
 	// centre inside A is a deep overlap, which the caller flags whatever the deepest point: no restart points then.
-	[[gnu::noinline]] DeepestPoint retried(
-	        const ShapeParams&    a,
+	[[gnu::noinline]] DeepestPoint
+	retried(const ShapeParams&    a,
 	        const ShapeParams&    b,
 	        const RelativeFrame&  toB,
 	        bool                  fromGuess,
@@ -265,10 +272,10 @@ namespace {
 	{
 		const auto acceptable = [&] { return r.converged && (r.lambda >= 0 || centreBInside); };
 		const auto retry      = [&](const Vec3& start) {
-			const int spent = r.iterations;
-			r               = newtonDeepestPoint(a, b, toB, start, false, tolLength, settings);
-			r.iterations += spent;
-			return acceptable();
+                        const int spent = r.iterations;
+                        r               = newtonDeepestPoint(a, b, toB, start, false, tolLength, settings);
+                        r.iterations += spent;
+                        return acceptable();
 		};
 		if (fromGuess && retry(centreB)) return r;
 		if (!centreBInside)
@@ -294,7 +301,8 @@ namespace {
 		const Vec3   centreB       = -(toB.rotation.transpose() * toB.offset);
 		const bool   centreBInside = isInside(a, centreB);
 		DeepestPoint r             = newtonDeepestPoint(a, b, toB, guess ? *guess : centreB, warm, tolLength, settings);
-		if (!(r.converged && (r.lambda >= 0 || centreBInside))) r = retried(a, b, toB, guess != nullptr, centreB, centreBInside, hint, tolLength, settings, r);
+		if (!(r.converged && (r.lambda >= 0 || centreBInside)))
+			r = retried(a, b, toB, guess != nullptr, centreB, centreBInside, hint, tolLength, settings, r);
 		r.otherCentreInside = centreBInside;
 		return r;
 	}
@@ -326,10 +334,10 @@ namespace {
 		if (slope(1) <= 0) return b;
 		double lo = 0, hi = 1, t = guess > 0 && guess < 1 ? guess : 0.5;
 		for (int i = 0; i < 200; ++i) {
-			const Potential q  = scaledPotential(s, a + t * e);
-			const double    d  = q.gradient.dot(e);
-			(d > 0 ? hi : lo)  = t;
-			double next        = t - d / e.dot(q.hessian * e);
+			const Potential q = scaledPotential(s, a + t * e);
+			const double    d = q.gradient.dot(e);
+			(d > 0 ? hi : lo) = t;
+			double next       = t - d / e.dot(q.hessian * e);
 			if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
 			const bool done = std::abs(next - t) * e.norm() < tolLength;
 			t               = next;
@@ -383,7 +391,7 @@ bool mayOverlap(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, co
 	// The shape lies in its box (|x_i| <= halfLength_i for s >= 2): test spheres through the box corners, the exact
 	// extents along the centre line and the hint, then the 15 separating axes of the two oriented boxes.
 	const Vec3 e1 = s1.halfLengths.array() + margin, e2 = s2.halfLengths.array() + margin;
-	const Vec3 d  = p2.position - p1.position;
+	const Vec3 d = p2.position - p1.position;
 	if (d.norm() > e1.norm() + e2.norm()) return false;
 	if (d.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, d.normalized(), margin)) return false;
 	if (hintAxis.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, hintAxis.normalized(), margin)) return false;
@@ -407,13 +415,7 @@ bool mayOverlap(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, co
 }
 
 ContactPoint superellipsoidPair(
-        const ShapeParams&    s1,
-        const Pose&           p1,
-        const ShapeParams&    s2,
-        const Pose&           p2,
-        PairWarmStart&        warm,
-        const SolverSettings& settings,
-        const Vec3&           hintAxis)
+        const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, PairWarmStart& warm, const SolverSettings& settings, const Vec3& hintAxis)
 {
 	const Mat3          R1 = p1.orientation.toRotationMatrix(), R2 = p2.orientation.toRotationMatrix();
 	const RelativeFrame to2 { R2.transpose() * R1, R2.transpose() * (p1.position - p2.position) };
@@ -422,7 +424,7 @@ ContactPoint superellipsoidPair(
 
 	// New contacts: P1 from the centre line; P2 from P1, which is close to it unless the overlap is deep.
 	// Failed starts are retried (see deepestPoint), towards body 2 along the hint axis for P1 and away from it for P2.
-	const Vec3         hint1  = R1.transpose() * hintAxis, hint2 = R2.transpose() * -hintAxis;
+	const Vec3         hint1 = R1.transpose() * hintAxis, hint2 = R2.transpose() * -hintAxis;
 	const DeepestPoint d1     = deepestPoint(s1, s2, to2, warm.valid ? &warm.local1 : nullptr, warm.valid, hint1, tolLength, settings);
 	const Vec3         p1In2  = to2.rotation * d1.point + to2.offset;
 	const Vec3*        guess2 = warm.valid ? &warm.local2 : d1.converged ? &p1In2 : nullptr;
@@ -443,9 +445,9 @@ ContactPoint superellipsoidPair(
 	c.depth       = (c.point1 - c.point2).dot(c.normal);
 	c.overlapping = deep || (c.converged && c.depth > 0 && d1.otherPotential < 0);
 
-	warm.valid   = c.converged;
-	warm.local1  = d1.point;
-	warm.local2  = d2.point;
+	warm.valid  = c.converged;
+	warm.local1 = d1.point;
+	warm.local2 = d2.point;
 	return c;
 }
 
@@ -454,7 +456,7 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 	// Candidate axes: the centre line, the hint, the principal axes of both bodies and their cross products (the
 	// edge-edge axes of blocky shapes crossing).
 	const Mat3        R1 = p1.orientation.toRotationMatrix(), R2 = p2.orientation.toRotationMatrix();
-	const Vec3        d  = p2.position - p1.position;
+	const Vec3        d = p2.position - p1.position;
 	std::vector<Vec3> axes { normalizedOr(d, Vec3::Zero()), normalizedOr(hintAxis, Vec3::Zero()) };
 	for (int i = 0; i < 3; ++i) {
 		axes.push_back(R1.col(i));
@@ -468,14 +470,14 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 	// their centre line).
 	const double tiny = 1e-6 * std::min(s1.halfLengths.minCoeff(), s2.halfLengths.minCoeff());
 	ContactPoint c;
-	c.depth = std::numeric_limits<double>::infinity();
+	c.depth           = std::numeric_limits<double>::infinity();
 	Mat3 normalMatrix = Mat3::Zero();
 	Vec3 rhs          = Vec3::Zero();
 	for (const Vec3& axis : axes) {
 		if (!(axis.norm() > 1e-6)) continue; // none: centres coincide, no hint, parallel axes
-		const Vec3   u       = d.dot(axis) < 0 ? Vec3(-axis.normalized()) : Vec3(axis.normalized());
-		const double r1      = extentAlong(s1, p1.orientation, u), r2 = extentAlong(s2, p2.orientation, u);
-		const double c1      = p1.position.dot(u), c2 = p2.position.dot(u);
+		const Vec3   u  = d.dot(axis) < 0 ? Vec3(-axis.normalized()) : Vec3(axis.normalized());
+		const double r1 = extentAlong(s1, p1.orientation, u), r2 = extentAlong(s2, p2.orientation, u);
+		const double c1 = p1.position.dot(u), c2 = p2.position.dot(u);
 		const double overlap = r1 + r2 - (c2 - c1);
 		const double middle  = 0.5 * (std::max(c1 - r1, c2 - r2) + std::min(c1 + r1, c2 + r2));
 		const double weight  = 1 / (overlap * overlap + tiny * tiny);
@@ -511,20 +513,20 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 	// Q = the triangle point deepest in the particle = minimiser of the convex psi over the triangle. The minimiser over
 	// the triangle's plane is the support point scaled towards the centre; when it falls outside the triangle, Q lies
 	// on an edge (or vertex) whose opposite barycentric coordinate is negative there.
-	const Vec3   faceNormal = (v1 - v0).cross(v2 - v0);
+	const Vec3   faceNormal  = (v1 - v0).cross(v2 - v0);
 	const double longestEdge = std::max({ (v1 - v0).norm(), (v2 - v1).norm(), (v0 - v2).norm() });
 	if (!(faceNormal.norm() > 1e-12 * longestEdge * longestEdge)) return ContactPoint {}; // sliver: its neighbours' edges act
-	const Mat3   R    = p.orientation.toRotationMatrix();
-	const Vec3&  c    = p.position;
-	Vec3         side = faceNormal.normalized(); // towards the particle centre
-	double       h    = (c - v0).dot(side);
+	const Mat3  R    = p.orientation.toRotationMatrix();
+	const Vec3& c    = p.position;
+	Vec3        side = faceNormal.normalized(); // towards the particle centre
+	double      h    = (c - v0).dot(side);
 	if (h < 0) {
 		side = -side;
 		h    = -h;
 	}
-	const Vec3   support  = c + R * supportPoint(s, R.transpose() * -side);
-	const Vec3   planeMin = c + h / (c - support).dot(side) * (support - c);
-	const Vec3   bary     = barycentric(planeMin, v0, v1, v2);
+	const Vec3 support  = c + R * supportPoint(s, R.transpose() * -side);
+	const Vec3 planeMin = c + h / (c - support).dot(side) * (support - c);
+	const Vec3 bary     = barycentric(planeMin, v0, v1, v2);
 
 	// Coplanar neighbours (a split rectangle): the contact belongs to the facet that holds the deepest point of the
 	// merged face, and each facet can tell from its own Q. A Q off the shared edges is also the merged face's (the
@@ -534,20 +536,19 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 	// at most 90 degrees (always so across the diagonal of a rectangle). Where the two facets tie (the plane's minimiser
 	// on the shared edge, or the descent along it) the side of the plane through the shared edge and the particle
 	// centre decides, which both facets compute alike.
-	const Vec3     vertex[3] = { v0, v1, v2 };
-	const auto     isShared  = [&](int k) { return bool(coplanarEdges >> ((k + 1) % 3) & 1u); }; // the edge opposite vertex k
-	const double   tieBand   = 1e-12 * longestEdge;
-	const auto     ownsTies  = [&](int k) { // the shared edge's ends in lexicographic order: the same for both facets
-		const Vec3 &x = vertex[(k + 1) % 3], &y = vertex[(k + 2) % 3];
-		const bool  ordered = std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
-		const Vec3 &a = ordered ? x : y, &b = ordered ? y : x;
-		return (b - a).cross(vertex[k] - a).dot(c - a) > 0;
+	const Vec3   vertex[3] = { v0, v1, v2 };
+	const auto   isShared  = [&](int k) { return bool(coplanarEdges >> ((k + 1) % 3) & 1u); }; // the edge opposite vertex k
+	const double tieBand   = 1e-12 * longestEdge;
+	const auto   ownsTies  = [&](int k) { // the shared edge's ends in lexicographic order: the same for both facets
+                const Vec3 &x = vertex[(k + 1) % 3], &y = vertex[(k + 2) % 3];
+                const bool  ordered = std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
+                const Vec3 &a = ordered ? x : y, &b = ordered ? y : x;
+                return (b - a).cross(vertex[k] - a).dot(c - a) > 0;
 	};
 	const auto distanceToEdge = [&](int k) { return bary[k] * faceNormal.norm() / (vertex[(k + 2) % 3] - vertex[(k + 1) % 3]).norm(); };
 	bool       inside = true, faceClaimed = true;
 	for (int k = 0; k < 3; ++k) {
-		if (isShared(k) && std::abs(distanceToEdge(k)) <= tieBand)
-			faceClaimed = faceClaimed && ownsTies(k);
+		if (isShared(k) && std::abs(distanceToEdge(k)) <= tieBand) faceClaimed = faceClaimed && ownsTies(k);
 		else if (!(bary[k] >= 0))
 			inside = false;
 	}
@@ -575,8 +576,8 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 	bool claimed = true;
 	for (int k = 0; k < 3; ++k) {
 		if (!(bestEdges >> k & 1u) || !isShared(k)) continue;
-		const Vec3&  a       = vertex[(k + 1) % 3];
-		const Vec3   e       = vertex[(k + 2) % 3] - a, w = vertex[k] - a;
+		const Vec3&  a = vertex[(k + 1) % 3];
+		const Vec3   e = vertex[(k + 2) % 3] - a, w = vertex[k] - a;
 		const Vec3   into    = w - w.dot(e) / e.squaredNorm() * e; // in the plane, across the edge into this facet
 		const Vec3   g       = R * scaledPotential(s, best).gradient;
 		const double descent = -g.dot(into) / into.norm();
@@ -622,7 +623,7 @@ ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& 
 	// (where the plane's minimiser reaches the edge both are the same point), and a gap when the edge is out of reach.
 	const Mat3   B          = boxOrientation.toRotationMatrix();
 	const Mat3   R          = p.orientation.toRotationMatrix();
-	const Vec3   centre     = B.transpose() * (p.position - boxCentre); // particle centre, box frame
+	const Vec3   centre     = B.transpose() * (p.position - boxCentre);                                // particle centre, box frame
 	const auto   toParticle = [&](const Vec3& x) { return Vec3(R.transpose() * (B * (x - centre))); }; // box frame -> particle frame
 	const double tolLength  = 1e-10 * s.halfLengths.minCoeff();
 	Vec3         best       = Vec3::Zero();
@@ -640,13 +641,13 @@ ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& 
 			return superellipsoidPlane(s, p, boxCentre + boxHalfExtents[k] * normal, normal);
 		for (const int e : { i, j }) {
 			if (!(std::abs(planeMin[e]) > boxHalfExtents[e])) continue;
-			const int o = e == i ? j : i; // the edge x_k = +-h_k, x_e = +-h_e runs along axis o
-			Vec3      a = Vec3::Zero();
-			a[k]        = sign * boxHalfExtents[k];
-			a[e]        = std::copysign(boxHalfExtents[e], planeMin[e]);
-			a[o]        = -boxHalfExtents[o];
-			Vec3 b      = a;
-			b[o]        = boxHalfExtents[o];
+			const int o    = e == i ? j : i; // the edge x_k = +-h_k, x_e = +-h_e runs along axis o
+			Vec3      a    = Vec3::Zero();
+			a[k]           = sign * boxHalfExtents[k];
+			a[e]           = std::copysign(boxHalfExtents[e], planeMin[e]);
+			a[o]           = -boxHalfExtents[o];
+			Vec3 b         = a;
+			b[o]           = boxHalfExtents[o];
 			const Vec3   q = segmentMinimiser(s, toParticle(a), toParticle(b), 0.5 * (planeMin[o] / boxHalfExtents[o] + 1), tolLength);
 			const double G = gauge(s, q);
 			if (G < bestGauge) {
@@ -669,8 +670,8 @@ namespace {
 	}
 }
 
-HertzRadii contactHertzRadii(const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double depth, double minRadius, const PlacedShape& body1,
-                             const PlacedShape* body2)
+HertzRadii contactHertzRadii(
+        const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double depth, double minRadius, const PlacedShape& body1, const PlacedShape* body2)
 {
 	const Mat32 T = tangentBasis(normal.normalized());
 	Mat2        K = T.transpose() * (curvature1 + curvature2) * T;

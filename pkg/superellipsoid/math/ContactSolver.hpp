@@ -20,21 +20,21 @@ struct SolverSettings {
 
 // Per-contact memory carried from one step to the next (stored in the interaction's geometry).
 struct PairWarmStart {
-	bool   valid { false };
-	Vec3   local1 { 0, 0, 0 }; // deepest point of body 1, in body 1's local frame
-	Vec3   local2 { 0, 0, 0 }; // deepest point of body 2, in body 2's local frame
+	bool valid { false };
+	Vec3 local1 { 0, 0, 0 }; // deepest point of body 1, in body 1's local frame
+	Vec3 local2 { 0, 0, 0 }; // deepest point of body 2, in body 2's local frame
 };
 
 struct ContactPoint {
-	bool   overlapping { false }; // depth > 0
-	bool   converged { true };    // false: Newton did not converge, or a centre is inside the other body (then overlapping
-	                              // is true); the other fields are then not to be used (see separatingAxisContact)
-	int    iterations { 0 };      // Newton iterations spent (both sub-problems)
-	Vec3   point1 { 0, 0, 0 };    // deepest point of body 1 (on its surface, inside body 2 when overlapping)
-	Vec3   point2 { 0, 0, 0 };    // deepest point of body 2
+	bool overlapping { false };      // depth > 0
+	bool converged { true };         // false: Newton did not converge, or a centre is inside the other body (then overlapping
+	                                 // is true); the other fields are then not to be used (see separatingAxisContact)
+	int    iterations { 0 };         // Newton iterations spent (both sub-problems)
+	Vec3   point1 { 0, 0, 0 };       // deepest point of body 1 (on its surface, inside body 2 when overlapping)
+	Vec3   point2 { 0, 0, 0 };       // deepest point of body 2
 	Vec3   contactPoint { 0, 0, 0 }; // midpoint of point1 and point2
-	Vec3   normal { 0, 0, 1 };    // unit, from body 1 towards body 2
-	double depth { 0 };           // penetration depth (m), > 0 when overlapping, < 0 (approximate gap) when apart
+	Vec3   normal { 0, 0, 1 };       // unit, from body 1 towards body 2
+	double depth { 0 };              // penetration depth (m), > 0 when overlapping, < 0 (approximate gap) when apart
 };
 
 // Cheap rejection: false when the two shapes certainly do not overlap (bounding spheres; the exact support extents
@@ -94,8 +94,14 @@ struct PlacedShape {
 // in the tangent plane, each bounded below by depth / w^2 with w the half-width of the narrower of `bodies` along that
 // principal direction (support extent; a contact cannot be wider than the bodies, which keeps flat faces finite:
 // pass the particles, not flat boundaries), and both radii at least minRadius (sharp edges of blocky shapes).
-HertzRadii contactHertzRadii(const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double depth, double minRadius, const PlacedShape& body1,
-                             const PlacedShape* body2 = nullptr);
+HertzRadii contactHertzRadii(
+        const Mat3&        curvature1,
+        const Mat3&        curvature2,
+        const Vec3&        normal,
+        double             depth,
+        double             minRadius,
+        const PlacedShape& body1,
+        const PlacedShape* body2 = nullptr);
 
 // Curvature tensor in global coordinates at a global surface point of a placed shape.
 Mat3 globalCurvature(const ShapeParams& s, const Pose& p, const Vec3& globalPoint);

@@ -30,10 +30,14 @@ namespace {
 		std::ostringstream out;
 		out << "shape index " << name << " = " << value;
 		if (!std::isfinite(value)) out << " is not finite";
-		else if (value < 1) out << " < 1 gives a non-convex shape";
-		else if (value < minShapeIndex) out << " gives a convex shape with unbounded edge curvature, which the Newton contact solver cannot handle";
-		else if (value > maxShapeIndex) out << " is too box-like (curvature too concentrated for the contact solver)";
-		else return "";
+		else if (value < 1)
+			out << " < 1 gives a non-convex shape";
+		else if (value < minShapeIndex)
+			out << " gives a convex shape with unbounded edge curvature, which the Newton contact solver cannot handle";
+		else if (value > maxShapeIndex)
+			out << " is too box-like (curvature too concentrated for the contact solver)";
+		else
+			return "";
 		out << "; supported range [" << minShapeIndex << ", " << maxShapeIndex << "]";
 		return out.str();
 	}
@@ -92,7 +96,7 @@ namespace {
 		const Vec2   t12 = firstLarger ? Vec2(1, t) : Vec2(t, 1);
 		out.norm         = big * k;
 		out.ratioPow     = d;
-		out.grad = Vec2(std::copysign(d[0] * t12[0] / k, v1), std::copysign(d[1] * t12[1] / k, v2));
+		out.grad         = Vec2(std::copysign(d[0] * t12[0] / k, v1), std::copysign(d[1] * t12[1] / k, v2));
 		return out;
 	}
 
@@ -116,12 +120,12 @@ namespace {
 		const bool   firstLarger = std::abs(g1) >= std::abs(g2);
 		const double big = std::abs(firstLarger ? g1 : g2), small = std::abs(firstLarger ? g2 : g1);
 		const double t = small / big, tPow = std::pow(t, qMinus1); // (|g_i|/big)^(q-1)
-		const double sum = 1 + tPow * t;                                // ||g/big||_q^q
-		const double normPow = rootIndex(sum, s);                         // ||g/big||_q^(q-1), as (q-1)/q = 1/s
+		const double sum     = 1 + tPow * t;                       // ||g/big||_q^q
+		const double normPow = rootIndex(sum, s);                  // ||g/big||_q^(q-1), as (q-1)/q = 1/s
 		const double vBig = 1 / normPow, vSmall = tPow / normPow;
-		out.dualNorm      = big * sum / normPow; // big * sum^(1/q)
-		out.unitMaximizer = firstLarger ? Vec2(std::copysign(vBig, g1), std::copysign(vSmall, g2))
-		                                : Vec2(std::copysign(vSmall, g1), std::copysign(vBig, g2));
+		out.dualNorm = big * sum / normPow; // big * sum^(1/q)
+		out.unitMaximizer
+		        = firstLarger ? Vec2(std::copysign(vBig, g1), std::copysign(vSmall, g2)) : Vec2(std::copysign(vSmall, g1), std::copysign(vBig, g2));
 		return out;
 	}
 
@@ -129,7 +133,7 @@ namespace {
 
 	struct GaugeDerivatives {
 		double value { 0 };
-		Vec3   gradient { 0, 0, 0 }; // d G / d x
+		Vec3   gradient { 0, 0, 0 };               // d G / d x
 		Mat3   hessianTimesValue { Mat3::Zero() }; // G * d2 G / dx2: bounded (homogeneous of degree 0)
 	};
 
@@ -139,10 +143,10 @@ namespace {
 	GaugeDerivatives gaugeDerivatives(const ShapeParams& p, const Vec3& x, bool withHessian)
 	{
 		GaugeDerivatives out;
-		const Vec3      u     = scaledCoordinates(p, x);
-		const NormParts inner = pNorm2(u[0], u[1], p.s2);
-		const NormParts outer = pNorm2(inner.norm, u[2], p.s1);
-		const double    G     = outer.norm;
+		const Vec3       u     = scaledCoordinates(p, x);
+		const NormParts  inner = pNorm2(u[0], u[1], p.s2);
+		const NormParts  outer = pNorm2(inner.norm, u[2], p.s1);
+		const double     G     = outer.norm;
 		if (G == 0) return out;
 		const double wr = outer.grad[0]; // dG/dr with r the inner norm
 		const Vec3   gradU(wr * inner.grad[0], wr * inner.grad[1], outer.grad[1]);
@@ -154,18 +158,17 @@ namespace {
 		// where G dG/dr / r = d_o[0] removes the 1/r of the inner Hessian (no singularity on the z-axis).
 		Eigen::Matrix<double, 2, 3> jacobian;
 		jacobian << inner.grad[0], inner.grad[1], 0, 0, 0, 1;
-		const Eigen::Matrix2d outerScaled
-		        = (p.s1 - 1) * (Eigen::Matrix2d(outer.ratioPow.asDiagonal()) - outer.grad * outer.grad.transpose());
-		Mat3 GH = jacobian.transpose() * outerScaled * jacobian;
+		const Eigen::Matrix2d outerScaled = (p.s1 - 1) * (Eigen::Matrix2d(outer.ratioPow.asDiagonal()) - outer.grad * outer.grad.transpose());
+		Mat3                  GH          = jacobian.transpose() * outerScaled * jacobian;
 		if (inner.norm > 0) {
-			GH.topLeftCorner<2, 2>() += outer.ratioPow[0] * (p.s2 - 1)
-			        * (Eigen::Matrix2d(inner.ratioPow.asDiagonal()) - inner.grad * inner.grad.transpose());
+			GH.topLeftCorner<2, 2>()
+			        += outer.ratioPow[0] * (p.s2 - 1) * (Eigen::Matrix2d(inner.ratioPow.asDiagonal()) - inner.grad * inner.grad.transpose());
 		} else if (p.s1 == 2) {
 			// On the z-axis with s1 = 2 the x-y block has a direction-dependent limit unless s2 = 2; take the
 			// second derivatives along the x and y axes (exact for s2 = 2). For s1 > 2 the block tends to 0.
 			GH.topLeftCorner<2, 2>() = Eigen::Matrix2d::Identity();
 		}
-		const Vec3 invHalf = p.halfLengths.cwiseInverse();
+		const Vec3 invHalf    = p.halfLengths.cwiseInverse();
 		out.hessianTimesValue = invHalf.asDiagonal() * GH * invHalf.asDiagonal();
 		return out;
 	}
@@ -180,10 +183,12 @@ namespace {
 
 std::string validationError(const Vec3& halfLengths, double s1, double s2)
 {
-	const std::array<std::string, 5> errors { halfLengthError("a", halfLengths[0]), halfLengthError("b", halfLengths[1]),
-		                                      halfLengthError("c", halfLengths[2]), shapeIndexError("s1", s1),
-		                                      shapeIndexError("s2", s2) };
-	std::string message;
+	const std::array<std::string, 5> errors { halfLengthError("a", halfLengths[0]),
+		                                  halfLengthError("b", halfLengths[1]),
+		                                  halfLengthError("c", halfLengths[2]),
+		                                  shapeIndexError("s1", s1),
+		                                  shapeIndexError("s2", s2) };
+	std::string                      message;
 	for (const std::string& e : errors) {
 		if (e.empty()) continue;
 		if (!message.empty()) message += "; ";
@@ -245,7 +250,7 @@ Vec3 principalInertia(const ShapeParams& p, double density)
 	const double e1 = 2 / p.s1, e2 = 2 / p.s2;
 	const double a = p.halfLengths[0], b = p.halfLengths[1], c = p.halfLengths[2];
 	const double prefactor = 0.5 * density * a * b * c * e1 * e2;
-	const double planar    = beta(1.5 * e2, e2 / 2) * beta(e1 / 2, 2 * e1 + 1); // int x^2 (resp. y^2) / a^2 term
+	const double planar    = beta(1.5 * e2, e2 / 2) * beta(e1 / 2, 2 * e1 + 1);     // int x^2 (resp. y^2) / a^2 term
 	const double axial     = 4 * beta(e2 / 2, e2 / 2 + 1) * beta(1.5 * e1, e1 + 1); // int z^2 / c^2 term
 	return prefactor * Vec3(b * b * planar + c * c * axial, a * a * planar + c * c * axial, (a * a + b * b) * planar);
 }
@@ -254,21 +259,24 @@ Vec3 surfacePoint(const ShapeParams& p, double eta, double omega)
 {
 	const double e1 = 2 / p.s1, e2 = 2 / p.s2;
 	const double ring = signedPow(std::cos(eta), e1);
-	return Vec3(p.halfLengths[0] * ring * signedPow(std::cos(omega), e2), p.halfLengths[1] * ring * signedPow(std::sin(omega), e2),
-	            p.halfLengths[2] * signedPow(std::sin(eta), e1));
+	return Vec3(
+	        p.halfLengths[0] * ring * signedPow(std::cos(omega), e2),
+	        p.halfLengths[1] * ring * signedPow(std::sin(omega), e2),
+	        p.halfLengths[2] * signedPow(std::sin(eta), e1));
 }
 
 double boundingRadius(const ShapeParams& p)
 {
 	// Maximise |x|^2 over the first octant of the parametric surface (the shape has all three mirror symmetries):
 	// coarse grid, then a shrinking pattern search from every grid local maximum (there may be several basins).
-	constexpr int    n       = 16;
-	const double     quarter = std::acos(0.0), cell = quarter / n;
-	auto             radius2 = [&p](double eta, double omega) { return surfacePoint(p, eta, omega).squaredNorm(); };
+	constexpr int       n       = 16;
+	const double        quarter = std::acos(0.0), cell = quarter / n;
+	auto                radius2 = [&p](double eta, double omega) { return surfacePoint(p, eta, omega).squaredNorm(); };
 	std::vector<double> grid((n + 1) * (n + 1));
 	auto                at = [&grid](int i, int j) -> double& { return grid[i * (n + 1) + j]; };
 	for (int i = 0; i <= n; ++i)
-		for (int j = 0; j <= n; ++j) at(i, j) = radius2(i * cell, j * cell);
+		for (int j = 0; j <= n; ++j)
+			at(i, j) = radius2(i * cell, j * cell);
 
 	double best = 0;
 	for (int i = 0; i <= n; ++i)
@@ -280,7 +288,10 @@ double boundingRadius(const ShapeParams& p)
 					if (ii < 0 || ii > n || jj < 0 || jj > n) continue;
 					// ties go to the earlier grid point, so that a plateau is refined once
 					const bool earlier = ii < i || (ii == i && jj < j);
-					if (at(ii, jj) > at(i, j) || (earlier && at(ii, jj) == at(i, j))) { isLocalMax = false; break; }
+					if (at(ii, jj) > at(i, j) || (earlier && at(ii, jj) == at(i, j))) {
+						isLocalMax = false;
+						break;
+					}
 				}
 			if (!isLocalMax) continue;
 			double eta = i * cell, omega = j * cell, value = at(i, j);
@@ -291,7 +302,12 @@ double boundingRadius(const ShapeParams& p)
 					for (const Vec2& delta : { Vec2(step, 0), Vec2(-step, 0), Vec2(0, step), Vec2(0, -step) }) {
 						const double e = std::clamp(eta + delta[0], 0.0, quarter), o = std::clamp(omega + delta[1], 0.0, quarter);
 						const double v = radius2(e, o);
-						if (v > value) { eta = e; omega = o; value = v; moved = true; }
+						if (v > value) {
+							eta   = e;
+							omega = o;
+							value = v;
+							moved = true;
+						}
 					}
 				}
 			}

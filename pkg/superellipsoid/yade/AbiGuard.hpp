@@ -8,9 +8,10 @@
 #include <core/State.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
-#define SUPERELLIPSOID_ASSERT_SIZE(T)                                                                                                     \
-	static_assert(sizeof(yade::T) == YADE_ABI_SIZEOF_##T,                                                                                 \
-	              "ABI guard: sizeof(" #T ") differs from the installed yade's; a YADE_* define does not match its build features")
+#define SUPERELLIPSOID_ASSERT_SIZE(T)                                                                                                                          \
+	static_assert(                                                                                                                                         \
+	        sizeof(yade::T) == YADE_ABI_SIZEOF_##T,                                                                                                        \
+	        "ABI guard: sizeof(" #T ") differs from the installed yade's; a YADE_* define does not match its build features")
 SUPERELLIPSOID_ASSERT_SIZE(Scene);
 SUPERELLIPSOID_ASSERT_SIZE(Body);
 SUPERELLIPSOID_ASSERT_SIZE(State);

@@ -1,8 +1,8 @@
-#include "Conversions.hpp"
 #include "Superellipsoid.hpp"
-#include "SuperellipsoidLaw.hpp"
 #include "AbiGuard.hpp"
+#include "Conversions.hpp"
 #include "FunctorErrors.hpp"
+#include "SuperellipsoidLaw.hpp"
 #include <core/Aabb.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
@@ -173,14 +173,16 @@ void SuperellipsoidCollider::refuseInvalidScene() const
 	for (const auto& b : *scene->bodies) {
 		if (!b) continue;
 		if (!b->state->pos.allFinite() || !b->state->ori.coeffs().allFinite())
-			throw std::runtime_error("SuperellipsoidCollider: body " + std::to_string(b->id) + " has a non-finite position or orientation (state.pos, state.ori)");
+			throw std::runtime_error(
+			        "SuperellipsoidCollider: body " + std::to_string(b->id) + " has a non-finite position or orientation (state.pos, state.ori)");
 		if (scene->isPeriodic && dynamic_cast<const Superellipsoid*>(b->shape.get()))
 			throw std::runtime_error("SuperellipsoidCollider: super-ellipsoids in a periodic cell (O.periodic) are not supported");
 	}
 	for (const auto& e : scene->engines)
 		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get()))
 			for (const auto& f : loop->physDispatcher->functors)
-				if (const auto* ip2 = dynamic_cast<const Ip2_FrictMat_FrictMat_SuperellipsoidPhys*>(f.get())) ip2->requireUsableWith(*loop->geomDispatcher);
+				if (const auto* ip2 = dynamic_cast<const Ip2_FrictMat_FrictMat_SuperellipsoidPhys*>(f.get()))
+					ip2->requireUsableWith(*loop->geomDispatcher);
 }
 
 // The bound functors get the rotation margin and the per-body orientation record, the facet contact functors the table of

@@ -82,7 +82,7 @@ REGISTER_SERIALIZABLE(Bo1_Superellipsoid_Aabb);
 // an edge.
 class CoplanarFacetEdges {
 public:
-	unsigned edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
+	unsigned                                     edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
 	shared_ptr<const std::vector<unsigned char>> table;
 };
 
@@ -92,8 +92,8 @@ public:
 	void action() override;
 
 private:
-	void refuseInvalidScene() const;
-	void shareWithFunctors();
+	void                                         refuseInvalidScene() const;
+	void                                         shareWithFunctors();
 	shared_ptr<const std::vector<unsigned char>> coplanarEdges; // found when the body count changes
 	std::vector<Quaternionr>                     boundOrientations;
 

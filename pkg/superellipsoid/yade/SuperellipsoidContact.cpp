@@ -1,5 +1,5 @@
-#include "Conversions.hpp"
 #include "SuperellipsoidContact.hpp"
+#include "Conversions.hpp"
 #include "FunctorErrors.hpp"
 #include <core/Interaction.hpp>
 #include <core/Scene.hpp>
@@ -8,10 +8,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidGeom)(Ig2_Superellipsoid_Base)(Ig2_Superellipsoid_Newton)(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom)(
-        Ig2_Sphere_Superellipsoid_SuperellipsoidGeom)(Ig2_Wall_Superellipsoid_SuperellipsoidGeom)(Ig2_Facet_Superellipsoid_SuperellipsoidGeom)(
-        Ig2_Box_Superellipsoid_SuperellipsoidGeom)(Ig2_Sphere_Sphere_SuperellipsoidGeom)(Ig2_Wall_Sphere_SuperellipsoidGeom)(
-        Ig2_Facet_Sphere_SuperellipsoidGeom)(Ig2_Box_Sphere_SuperellipsoidGeom));
+YADE_PLUGIN((SuperellipsoidGeom)(Ig2_Superellipsoid_Base)(Ig2_Superellipsoid_Newton)(Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom)(Ig2_Sphere_Superellipsoid_SuperellipsoidGeom)(Ig2_Wall_Superellipsoid_SuperellipsoidGeom)(Ig2_Facet_Superellipsoid_SuperellipsoidGeom)(Ig2_Box_Superellipsoid_SuperellipsoidGeom)(Ig2_Sphere_Sphere_SuperellipsoidGeom)(Ig2_Wall_Sphere_SuperellipsoidGeom)(Ig2_Facet_Sphere_SuperellipsoidGeom)(Ig2_Box_Sphere_SuperellipsoidGeom));
 
 CREATE_LOGGER(Ig2_Superellipsoid_Newton);
 
@@ -37,26 +34,25 @@ Vector3r SuperellipsoidGeom::rotateTangential(const Vector3r& v) const
 
 void SuperellipsoidGeom::update(const sqmath::ContactPoint& contact, const State& s1, const State& s2, Real dt, const sqmath::HertzRadii& radii, bool isNew)
 {
-	const Vector3r newNormal = toYade(contact.normal);
+	const Vector3r newNormal  = toYade(contact.normal);
 	const Vector3r meanNormal = normal + newNormal; // vanishes when the normal flips (a wall crossed): twist about the new one
 	const Vector3r twistAxis  = isNew || meanNormal.squaredNorm() < 1e-12 ? newNormal : meanNormal.normalized();
-	const Real     twist     = 0.5 * (s1.angVel + s2.angVel).dot(twistAxis) * dt;
-	tangentRotation          = isNew ? Quaternionr::Identity()
-	                                 : Quaternionr(AngleAxisr(twist, newNormal)) * Quaternionr::FromTwoVectors(normal, newNormal);
-	normal                   = newNormal;
-	contactPoint             = toYade(contact.contactPoint);
-	point1                   = toYade(contact.point1);
-	point2                   = toYade(contact.point2);
-	penetrationDepth         = contact.depth;
-	branch1                  = contactPoint - s1.pos;
-	branch2                  = contactPoint - s2.pos;
-	relativeVelocity         = velocityAt(s2, contactPoint) - velocityAt(s1, contactPoint);
-	relativeAngularVelocity  = s2.angVel - s1.angVel;
+	const Real     twist      = 0.5 * (s1.angVel + s2.angVel).dot(twistAxis) * dt;
+	tangentRotation         = isNew ? Quaternionr::Identity() : Quaternionr(AngleAxisr(twist, newNormal)) * Quaternionr::FromTwoVectors(normal, newNormal);
+	normal                  = newNormal;
+	contactPoint            = toYade(contact.contactPoint);
+	point1                  = toYade(contact.point1);
+	point2                  = toYade(contact.point2);
+	penetrationDepth        = contact.depth;
+	branch1                 = contactPoint - s1.pos;
+	branch2                 = contactPoint - s2.pos;
+	relativeVelocity        = velocityAt(s2, contactPoint) - velocityAt(s1, contactPoint);
+	relativeAngularVelocity = s2.angVel - s1.angVel;
 	const Vector3r tangentialVelocity = relativeVelocity - relativeVelocity.dot(normal) * normal;
-	shearIncrement           = tangentialVelocity * dt;
-	hertzRadius              = radii.forceRadius;
-	contactRadius            = radii.contactRadius;
-	iterations               = contact.iterations;
+	shearIncrement                    = tangentialVelocity * dt;
+	hertzRadius                       = radii.forceRadius;
+	contactRadius                     = radii.contactRadius;
+	iterations                        = contact.iterations;
 }
 
 /* SolverCounters */
@@ -107,8 +103,12 @@ void SolverCounters::reset() { std::fill(perThread.begin(), perThread.end(), Per
 sqmath::SolverSettings Ig2_Superellipsoid_Newton::settings() const { return { relativeTolerance, maxIterations }; }
 
 sqmath::HertzRadii Ig2_Superellipsoid_Base::hertzRadiiFor(
-        const sqmath::Mat3& k1, const sqmath::Mat3& k2, const sqmath::ContactPoint& contact, Real sizeScale, const sqmath::PlacedShape& body1,
-        const sqmath::PlacedShape* body2) const
+        const sqmath::Mat3&         k1,
+        const sqmath::Mat3&         k2,
+        const sqmath::ContactPoint& contact,
+        Real                        sizeScale,
+        const sqmath::PlacedShape&  body1,
+        const sqmath::PlacedShape*  body2) const
 {
 	return sqmath::contactHertzRadii(k1, k2, contact.normal, contact.depth, minHertzRadiusFactor * sizeScale, body1, body2);
 }
@@ -117,8 +117,9 @@ void Ig2_Superellipsoid_Newton::record(const sqmath::ContactPoint& contact, Body
 {
 	counters.record(contact.iterations, contact.converged);
 	if (!contact.converged && !failureLogged.exchange(true))
-		LOG_WARN(getClassName() << ": deepest-point Newton did not converge for bodies " << id1 << " and " << id2 << " at iteration "
-		                        << scene->iter << " (the smallest separating-axis overlap is used for that step); further failures are only counted, see stats().");
+		LOG_WARN(
+		        getClassName() << ": deepest-point Newton did not converge for bodies " << id1 << " and " << id2 << " at iteration " << scene->iter
+		                       << " (the smallest separating-axis overlap is used for that step); further failures are only counted, see stats().");
 }
 
 bool Ig2_Superellipsoid_Base::store(
@@ -149,10 +150,10 @@ namespace {
 	void saveWarmStart(const shared_ptr<IGeom>& geom, const sqmath::PairWarmStart& w)
 	{
 		if (!geom) return;
-		auto& g       = static_cast<SuperellipsoidGeom&>(*geom);
-		g.warmValid   = w.valid;
-		g.warmLocal1  = toYade(w.local1);
-		g.warmLocal2  = toYade(w.local2);
+		auto& g      = static_cast<SuperellipsoidGeom&>(*geom);
+		g.warmValid  = w.valid;
+		g.warmLocal1 = toYade(w.local1);
+		g.warmLocal2 = toYade(w.local2);
 	}
 
 	// Deepest-point solve of two placed super-ellipsoids with the interaction's warm start; a failed solve (or a centre
@@ -160,16 +161,16 @@ namespace {
 	// bodies overlap) and restarts Newton cold next step.
 	template <class Functor>
 	bool solvePair(
-	        Functor&                       functor,
-	        const sqmath::ShapeParams&     p1,
-	        const sqmath::ShapeParams&     p2,
+	        Functor&                           functor,
+	        const sqmath::ShapeParams&         p1,
+	        const sqmath::ShapeParams&         p2,
 	        const std::optional<sqmath::Mat3>& sphereCurvature1, // body 1's constant curvature when it is a sphere
-	        Real                           sizeScale,
-	        const State&                   s1,
-	        const State&                   s2,
-	        const Vector3r&                shift2,
-	        bool                           force,
-	        const shared_ptr<Interaction>& c)
+	        Real                               sizeScale,
+	        const State&                       s1,
+	        const State&                       s2,
+	        const Vector3r&                    shift2,
+	        bool                               force,
+	        const shared_ptr<Interaction>&     c)
 	{
 		const sqmath::Pose pose1 = poseOf(s1), pose2 = poseOf(s2, shift2);
 		const sqmath::Vec3 previousNormal = c->geom ? toMath(static_cast<const SuperellipsoidGeom&>(*c->geom).normal) : sqmath::Vec3::Zero();
@@ -198,7 +199,12 @@ namespace {
 }
 
 bool Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom::go(
-        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
+        const shared_ptr<Shape>&       shape1,
+        const shared_ptr<Shape>&       shape2,
+        const State&                   s1,
+        const State&                   s2,
+        const Vector3r&                shift2,
+        const bool&                    force,
         const shared_ptr<Interaction>& c)
 {
 	return functorErrors::guarded("Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom", [&] {
@@ -208,7 +214,12 @@ bool Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom::go(
 }
 
 bool Ig2_Sphere_Superellipsoid_SuperellipsoidGeom::go(
-        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
+        const shared_ptr<Shape>&       shape1,
+        const shared_ptr<Shape>&       shape2,
+        const State&                   s1,
+        const State&                   s2,
+        const Vector3r&                shift2,
+        const bool&                    force,
         const shared_ptr<Interaction>& c)
 {
 	return functorErrors::guarded("Ig2_Sphere_Superellipsoid_SuperellipsoidGeom", [&] {
@@ -221,12 +232,17 @@ bool Ig2_Sphere_Superellipsoid_SuperellipsoidGeom::go(
 /* Spheres */
 
 bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
-        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force,
+        const shared_ptr<Shape>&       shape1,
+        const shared_ptr<Shape>&       shape2,
+        const State&                   s1,
+        const State&                   s2,
+        const Vector3r&                shift2,
+        const bool&                    force,
         const shared_ptr<Interaction>& c)
 {
 	return functorErrors::guarded("Ig2_Sphere_Sphere_SuperellipsoidGeom", [&] {
 		const Real     r1 = static_cast<const Sphere&>(*shape1).radius, r2 = static_cast<const Sphere&>(*shape2).radius;
-		const Vector3r d  = s2.pos + shift2 - s1.pos;
+		const Vector3r d        = s2.pos + shift2 - s1.pos;
 		const Real     distance = d.norm();
 		if (!force && !c->isReal() && distance >= r1 + r2) return false;
 		sqmath::ContactPoint contact;
@@ -236,7 +252,7 @@ bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
 		contact.point1       = toMath(s1.pos) + r1 * contact.normal;
 		contact.point2       = toMath(s2.pos + shift2) - r2 * contact.normal;
 		contact.contactPoint = 0.5 * (contact.point1 + contact.point2);
-		const Real radius = r1 * r2 / (r1 + r2);
+		const Real radius    = r1 * r2 / (r1 + r2);
 		return store(contact, s1, s2, { radius, radius, 1 }, force, c);
 	});
 }
@@ -260,44 +276,75 @@ namespace {
 
 	template <class Functor>
 	bool storeBoundaryContact(
-	        Functor& functor, const sqmath::ContactPoint& contact, const Particle& particle, const sqmath::Pose& pose, const State& s1, const State& s2,
-	        bool force, const shared_ptr<Interaction>& c)
+	        Functor&                       functor,
+	        const sqmath::ContactPoint&    contact,
+	        const Particle&                particle,
+	        const sqmath::Pose&            pose,
+	        const State&                   s1,
+	        const State&                   s2,
+	        bool                           force,
+	        const shared_ptr<Interaction>& c)
 	{
 		if (!contact.overlapping && !c->isReal() && !force) return false;
 		const sqmath::HertzRadii radii = functor.hertzRadiiFor(
-		        sqmath::Mat3::Zero(), particle.curvatureAt(pose, contact.point2), contact, particle.boundingRadius, { &particle.params, pose.orientation });
+		        sqmath::Mat3::Zero(),
+		        particle.curvatureAt(pose, contact.point2),
+		        contact,
+		        particle.boundingRadius,
+		        { &particle.params, pose.orientation });
 		return functor.store(contact, s1, s2, radii, force, c);
 	}
 
 	template <class Functor>
-	bool wallContact(Functor& functor, const Wall& wall, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
-	                 const shared_ptr<Interaction>& c)
+	bool wallContact(
+	        Functor&                       functor,
+	        const Wall&                    wall,
+	        const Particle&                particle,
+	        const State&                   s1,
+	        const State&                   s2,
+	        const Vector3r&                shift2,
+	        bool                           force,
+	        const shared_ptr<Interaction>& c)
 	{
-		const int  axis = wall.axis;
-		const Real side = wall.sense != 0 ? Real(wall.sense) : (s2.pos[axis] + shift2[axis] >= s1.pos[axis] ? 1. : -1.);
-		Vector3r   planeNormal = Vector3r::Zero();
-		planeNormal[axis]      = side;
+		const int  axis            = wall.axis;
+		const Real side            = wall.sense != 0 ? Real(wall.sense) : (s2.pos[axis] + shift2[axis] >= s1.pos[axis] ? 1. : -1.);
+		Vector3r   planeNormal     = Vector3r::Zero();
+		planeNormal[axis]          = side;
 		const sqmath::Pose pose    = poseOf(s2, shift2);
 		const auto         contact = sqmath::superellipsoidPlane(particle.params, pose, toMath(s1.pos), toMath(planeNormal));
 		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
 	}
 
 	template <class Functor>
-	bool facetContact(Functor& functor, const Facet& facet, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
-	                  const shared_ptr<Interaction>& c)
+	bool facetContact(
+	        Functor&                       functor,
+	        const Facet&                   facet,
+	        const Particle&                particle,
+	        const State&                   s1,
+	        const State&                   s2,
+	        const Vector3r&                shift2,
+	        bool                           force,
+	        const shared_ptr<Interaction>& c)
 	{
 		const sqmath::Vec3 origin = toMath(s1.pos);
 		const sqmath::Quat ori    = toMath(s1.ori);
 		const sqmath::Vec3 v0 = origin + ori * toMath(facet.vertices[0]), v1 = origin + ori * toMath(facet.vertices[1]),
-		                   v2 = origin + ori * toMath(facet.vertices[2]);
+		                   v2      = origin + ori * toMath(facet.vertices[2]);
 		const sqmath::Pose pose    = poseOf(s2, shift2);
 		const auto         contact = sqmath::superellipsoidTriangle(particle.params, pose, v0, v1, v2, functor.edgesOf(c->getId1()));
 		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, force, c);
 	}
 
 	template <class Functor>
-	bool boxContact(Functor& functor, const Box& box, const Particle& particle, const State& s1, const State& s2, const Vector3r& shift2, bool force,
-	                const shared_ptr<Interaction>& c)
+	bool boxContact(
+	        Functor&                       functor,
+	        const Box&                     box,
+	        const Particle&                particle,
+	        const State&                   s1,
+	        const State&                   s2,
+	        const Vector3r&                shift2,
+	        bool                           force,
+	        const shared_ptr<Interaction>& c)
 	{
 		const sqmath::Pose pose    = poseOf(s2, shift2);
 		const auto         contact = sqmath::superellipsoidBox(particle.params, pose, toMath(s1.pos), toMath(s1.ori), toMath(box.extents));
@@ -306,15 +353,27 @@ namespace {
 }
 
 // Each boundary functor: the boundary's contact with body 2 seen as a Particle.
-#define SUPERELLIPSOID_BOUNDARY_GO(Functor, BoundaryShape, ParticleShape, contactFunction)                                                           \
-	bool Functor::go(                                                                                                                              \
-	        const shared_ptr<Shape>& shape1, const shared_ptr<Shape>& shape2, const State& s1, const State& s2, const Vector3r& shift2, const bool& force, \
-	        const shared_ptr<Interaction>& c)                                                                                                      \
-	{                                                                                                                                              \
-		return functorErrors::guarded(#Functor, [&] {                                                                                             \
-			return contactFunction(                                                                                                            \
-			        *this, static_cast<const BoundaryShape&>(*shape1), particleOf(static_cast<const ParticleShape&>(*shape2)), s1, s2, shift2, force, c); \
-		});                                                                                                                                \
+#define SUPERELLIPSOID_BOUNDARY_GO(Functor, BoundaryShape, ParticleShape, contactFunction)                                                                     \
+	bool Functor::go(                                                                                                                                      \
+	        const shared_ptr<Shape>&       shape1,                                                                                                         \
+	        const shared_ptr<Shape>&       shape2,                                                                                                         \
+	        const State&                   s1,                                                                                                             \
+	        const State&                   s2,                                                                                                             \
+	        const Vector3r&                shift2,                                                                                                         \
+	        const bool&                    force,                                                                                                          \
+	        const shared_ptr<Interaction>& c)                                                                                                              \
+	{                                                                                                                                                      \
+		return functorErrors::guarded(#Functor, [&] {                                                                                                  \
+			return contactFunction(                                                                                                                \
+			        *this,                                                                                                                         \
+			        static_cast<const BoundaryShape&>(*shape1),                                                                                    \
+			        particleOf(static_cast<const ParticleShape&>(*shape2)),                                                                        \
+			        s1,                                                                                                                            \
+			        s2,                                                                                                                            \
+			        shift2,                                                                                                                        \
+			        force,                                                                                                                         \
+			        c);                                                                                                                            \
+		});                                                                                                                                            \
 	}
 
 SUPERELLIPSOID_BOUNDARY_GO(Ig2_Wall_Superellipsoid_SuperellipsoidGeom, Wall, Superellipsoid, wallContact)

@@ -8,8 +8,8 @@
 #include <pkg/common/Facet.hpp>
 #include <pkg/common/Sphere.hpp>
 #include <pkg/common/Wall.hpp>
-#include <superellipsoid/math/ContactSolver.hpp>
 #include <atomic>
+#include <superellipsoid/math/ContactSolver.hpp>
 #include <vector>
 
 namespace yade {
@@ -58,10 +58,10 @@ REGISTER_SERIALIZABLE(SuperellipsoidGeom);
 class SolverCounters {
 public:
 	SolverCounters();
-	void                          record(int iterations, bool converged);
-	boost::python::dict           toDict() const;
-	void                          reset();
-	long                          failures() const;
+	void                record(int iterations, bool converged);
+	boost::python::dict toDict() const;
+	void                reset();
+	long                failures() const;
 
 private:
 	struct alignas(64) PerThread {
@@ -74,10 +74,21 @@ private:
 // Hertz radius bounds and contact storage of the SuperellipsoidGeom functors.
 class Ig2_Superellipsoid_Base : public IGeomFunctor {
 public:
-	sqmath::HertzRadii hertzRadiiFor(const sqmath::Mat3& curvature1, const sqmath::Mat3& curvature2, const sqmath::ContactPoint& contact, Real sizeScale,
-	                                 const sqmath::PlacedShape& body1, const sqmath::PlacedShape* body2 = nullptr) const;
+	sqmath::HertzRadii hertzRadiiFor(
+	        const sqmath::Mat3&         curvature1,
+	        const sqmath::Mat3&         curvature2,
+	        const sqmath::ContactPoint& contact,
+	        Real                        sizeScale,
+	        const sqmath::PlacedShape&  body1,
+	        const sqmath::PlacedShape*  body2 = nullptr) const;
 	// Stores a solved contact in the interaction; returns what IGeomFunctor::go must return.
-	bool store(const sqmath::ContactPoint& contact, const State& s1, const State& s2, const sqmath::HertzRadii& radii, bool force, const shared_ptr<Interaction>& c);
+	bool
+	store(const sqmath::ContactPoint&    contact,
+	      const State&                   s1,
+	      const State&                   s2,
+	      const sqmath::HertzRadii&      radii,
+	      bool                           force,
+	      const shared_ptr<Interaction>& c);
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(Ig2_Superellipsoid_Base, IGeomFunctor,
@@ -123,13 +134,13 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Superellipsoid_Newton);
 
-#define SUPERELLIPSOID_IG2_GO                                                                                                                        \
-	bool go(const shared_ptr<Shape>& shape1,                                                                                                      \
-	        const shared_ptr<Shape>& shape2,                                                                                                      \
-	        const State&             state1,                                                                                                      \
-	        const State&             state2,                                                                                                      \
-	        const Vector3r&          shift2,                                                                                                      \
-	        const bool&              force,                                                                                                       \
+#define SUPERELLIPSOID_IG2_GO                                                                                                                                  \
+	bool go(const shared_ptr<Shape>&       shape1,                                                                                                         \
+	        const shared_ptr<Shape>&       shape2,                                                                                                         \
+	        const State&                   state1,                                                                                                         \
+	        const State&                   state2,                                                                                                         \
+	        const Vector3r&                shift2,                                                                                                         \
+	        const bool&                    force,                                                                                                          \
 	        const shared_ptr<Interaction>& c) override;
 
 class Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Newton {

@@ -1,9 +1,9 @@
-#include "Conversions.hpp"
 #include "SuperellipsoidLaw.hpp"
+#include "Conversions.hpp"
 #include "FunctorErrors.hpp"
 #include <core/InteractionLoop.hpp>
-#include <pkg/common/Facet.hpp>
 #include <core/Scene.hpp>
+#include <pkg/common/Facet.hpp>
 #include <stdexcept>
 
 namespace yade {
@@ -13,18 +13,22 @@ YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_
 namespace {
 	void requireLinearStiffness(bool linear, Real normalStiffness)
 	{
-		if (linear && !(normalStiffness > 0)) throw std::runtime_error("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: linear=True needs normalStiffness > 0 [N/m].");
+		if (linear && !(normalStiffness > 0))
+			throw std::runtime_error("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: linear=True needs normalStiffness > 0 [N/m].");
 	}
 
 	std::runtime_error needsSphereFunctor(const std::string& geometry)
 	{
-		return std::runtime_error("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: the contacts of " + geometry
-		                          + " are not SuperellipsoidGeom and need sphereFunctor (e.g. Ip2_FrictMat_FrictMat_MindlinPhys).");
+		return std::runtime_error(
+		        "Ip2_FrictMat_FrictMat_SuperellipsoidPhys: the contacts of " + geometry
+		        + " are not SuperellipsoidGeom and need sphereFunctor (e.g. Ip2_FrictMat_FrictMat_MindlinPhys).");
 	}
 
 	void requireRestitution(Real e, const char* name)
 	{
-		if (!(e > 0 && e <= 1)) throw std::invalid_argument(std::string("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: ") + name + " must be in (0, 1], got " + std::to_string(e));
+		if (!(e > 0 && e <= 1))
+			throw std::invalid_argument(
+			        std::string("Ip2_FrictMat_FrictMat_SuperellipsoidPhys: ") + name + " must be in (0, 1], got " + std::to_string(e));
 	}
 
 	// Mass seen by the dashpot: the reduced mass, or the mass of the only dynamic body.
@@ -40,9 +44,9 @@ namespace {
 	Real inertiaAboutContact(const Body& b, const Vector3r& contactPoint, const Vector3r& axis)
 	{
 		if (!b.isDynamic()) return std::numeric_limits<Real>::infinity();
-		const State&   s          = *b.state;
-		const Vector3r branch     = contactPoint - s.pos;
-		const Vector3r localAxis  = s.ori.conjugate() * axis;
+		const State&   s           = *b.state;
+		const Vector3r branch      = contactPoint - s.pos;
+		const Vector3r localAxis   = s.ori.conjugate() * axis;
 		const Real     aboutCentre = localAxis.cwiseProduct(localAxis).dot(s.inertia);
 		return aboutCentre + s.mass * branch.cross(axis).squaredNorm();
 	}
@@ -58,7 +62,8 @@ namespace {
 
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
 	// contact crossed their shared edge): same plane, so the tangential history carries over as it is.
-	void inheritCoplanarHistory(const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidPhys& phys)
+	void inheritCoplanarHistory(
+	        const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidPhys& phys)
 	{
 		if (const auto* before = previous.coplanarFacetContact(particle, facet, geom.normal)) {
 			phys.elasticShearForce = before->elasticShearForce;
@@ -99,9 +104,9 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	const Real es = shearRestitution < 0 ? restitution : shearRestitution;
 	requireRestitution(es, "shearRestitution");
 	requireLinearStiffness(linear, normalStiffness);
-	const auto& mat1 = static_cast<const FrictMat&>(*m1);
-	const auto& mat2 = static_cast<const FrictMat&>(*m2);
-	auto        phys = shared_ptr<SuperellipsoidPhys>(new SuperellipsoidPhys);
+	const auto& mat1             = static_cast<const FrictMat&>(*m1);
+	const auto& mat2             = static_cast<const FrictMat&>(*m2);
+	auto        phys             = shared_ptr<SuperellipsoidPhys>(new SuperellipsoidPhys);
 	phys->tangensOfFrictionAngle = math::tan(math::min(mat1.frictionAngle, mat2.frictionAngle));
 	phys->effectiveYoung         = sqmath::effectiveYoung(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
 	phys->effectiveShear         = sqmath::effectiveShear(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
@@ -146,14 +151,14 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	params.rollingDamping  = phys.rollingDamping;
 
 	sqmath::ContactKinematics k;
-	k.depth                   = geom.penetrationDepth;
-	k.normal                  = toMath(geom.normal);
-	k.hertzRadius             = geom.hertzRadius;
-	k.contactRadius           = geom.contactRadius;
-	const Body& carrier1 = massCarrier(b1, scene);
-	const Body& carrier2 = massCarrier(b2, scene);
-	k.effectiveMass           = effectiveMass(carrier1, carrier2);
-	const bool  isNew    = phys.kn == 0;
+	k.depth                          = geom.penetrationDepth;
+	k.normal                         = toMath(geom.normal);
+	k.hertzRadius                    = geom.hertzRadius;
+	k.contactRadius                  = geom.contactRadius;
+	const Body& carrier1             = massCarrier(b1, scene);
+	const Body& carrier2             = massCarrier(b2, scene);
+	k.effectiveMass                  = effectiveMass(carrier1, carrier2);
+	const bool              isNew    = phys.kn == 0;
 	const PreviousContacts* previous = previousContacts && previousContacts->iter == scene->iter ? previousContacts.get() : nullptr;
 	// The other contacts between the same two bodies at the previous step (this one's kn is 0 when it is new).
 	if (previous && (b1->isClumpMember() || b2->isClumpMember()))
@@ -164,7 +169,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
 	k.dt                      = scene->dt;
 
-	sqmath::ContactHistory history { toMath(geom.rotateTangential(phys.elasticShearForce)), toMath(geom.rotateTangential(phys.rollingMoment)) };
+	sqmath::ContactHistory      history { toMath(geom.rotateTangential(phys.elasticShearForce)), toMath(geom.rotateTangential(phys.rollingMoment)) };
 	const sqmath::ContactForces f = sqmath::contactForces(params, k, history);
 	phys.elasticShearForce        = toYade(history.elasticShearForce);
 	phys.rollingMoment            = toYade(history.rollingMoment);
@@ -205,12 +210,14 @@ void ContactBookkeeper::action()
 		const shared_ptr<Body>& b2 = Body::byId(I->getId2(), scene);
 		if (b1->isClumpMember() || b2->isClumpMember()) record->addStiffness(massCarrier(b1, scene).id, massCarrier(b2, scene).id, phys->kn);
 		if (dynamic_cast<const Facet*>(b1->shape.get()))
-			record->addFacetContact(b2->id, { b1->id, static_cast<const SuperellipsoidGeom&>(*I->geom).normal, phys->elasticShearForce, phys->rollingMoment });
+			record->addFacetContact(
+			        b2->id, { b1->id, static_cast<const SuperellipsoidGeom&>(*I->geom).normal, phys->elasticShearForce, phys->rollingMoment });
 	}
 	for (const auto& engine : scene->engines)
 		if (const auto* loop = dynamic_cast<const InteractionLoop*>(engine.get()))
 			for (const auto& law : loop->lawDispatcher->functors)
-				if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get())) ours->previousContacts = record;
+				if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get()))
+					ours->previousContacts = record;
 }
 
 } // namespace yade

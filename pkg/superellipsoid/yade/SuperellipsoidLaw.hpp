@@ -3,8 +3,8 @@
 // force included). The force computation is math/ContactLaw; this is the YADE adapter.
 #pragma once
 #include "SuperellipsoidContact.hpp"
-#include <pkg/common/ElastMat.hpp>
 #include <core/GlobalEngine.hpp>
+#include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/FrictPhys.hpp>
 #include <superellipsoid/math/ContactLaw.hpp>
 #include <unordered_map>
@@ -90,11 +90,11 @@ public:
 	void addFacetContact(Body::id_t particle, const FacetContact& contact) { facetContacts[particle].push_back(contact); }
 	// The particle's previous contact with another facet in the plane of `normal`, or null.
 	const FacetContact* coplanarFacetContact(Body::id_t particle, Body::id_t facet, const Vector3r& normal) const;
-	const long iter; // the step whose interaction loop uses this record (made after the previous step's loop)
+	const long          iter; // the step whose interaction loop uses this record (made after the previous step's loop)
 
 private:
-	static uint64_t key(Body::id_t a, Body::id_t b) { return uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b)); }
-	std::unordered_map<uint64_t, Real>                               stiffness;
+	static uint64_t                    key(Body::id_t a, Body::id_t b) { return uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b)); }
+	std::unordered_map<uint64_t, Real> stiffness;
 	std::unordered_map<Body::id_t, std::vector<FacetContact>> facetContacts;
 };
 
