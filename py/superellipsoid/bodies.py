@@ -91,7 +91,7 @@ def superellipsoid(center, halfLengths, shapeIndices=(2, 2), orientation=Quatern
 	body.mat = _material(material)
 	body.state = body.mat.newAssocState()
 	body.state.mass = shape.volume() * body.mat.density
-	body.state.inertia = shape.principalInertia(body.mat.density)
+	body.state.inertia = shape.principalInertia(1.0) * body.mat.density  # as yade.utils.sphere: geometric inertia times density
 	body.state.pos = body.state.refPos = center
 	body.state.blockedDOFs = 'xyzXYZ' if fixed else ''
 	body.state.ori = body.state.refOri = orientation

@@ -1,7 +1,8 @@
 # -*- coding: utf-8
 # Invalid scene states that the plugin's functors meet inside YADE's OpenMP loops (where an exception aborts the whole
-# process: "terminate called after throwing ...") reach Python as an exception from O.step() and O.run(wait=True),
-# and the scene steps again once the cause is removed:
+# process: "terminate called after throwing ...") reach Python as an exception from O.step() and O.run(wait=True)
+# (or the O.wait() after it: YADE's run can return before its worker started), and the scene steps again once the
+# cause is removed:
 # (a) a super-ellipsoid in a periodic cell (not supported);
 # (b) a body with a non-finite position (NaN), a sphere and a super-ellipsoid;
 # (c) a contact of another geometry type (YADE's own ScGeom functor added by hand) without the Ip2's sphereFunctor;
@@ -40,6 +41,7 @@ def _stepsAgain(label):
 	"""After the cause is removed the scene steps without error and stays finite."""
 	O.step()
 	O.run(5, True)
+	O.wait()  # see _periodic
 	finite = all(math.isfinite(x) for b in O.bodies for x in list(b.state.pos) + list(b.state.vel))
 	check(finite, "%s: non-finite state after the scene was repaired" % label)
 
@@ -49,7 +51,9 @@ def _periodic():
 	O.periodic = True
 	O.cell.hSize = Matrix3(1, 0, 0, 0, 1, 0, 0, 0, 1)
 	_raises(O.step, RuntimeError, 'periodic', 'periodic cell, O.step()')
-	_raises(lambda: O.run(3, True), RuntimeError, 'periodic', 'periodic cell, O.run(wait=True)')
+	# O.run(wait=True) can return before its worker thread started (YADE 2023.02a: Omega::run does not wait for the
+	# start), the error then comes from the next O.wait()
+	_raises(lambda: (O.run(3, True), O.wait()), RuntimeError, 'periodic', 'periodic cell, O.run(wait=True), O.wait()')
 
 
 def _nonFinite():
