@@ -27,11 +27,15 @@ while [ $# -gt 0 ]; do
   esac
 done
 
+# The Boost development packages of the version yade's library was built with (1.74 on Debian 12, 1.83 on Ubuntu 24.04).
+if ! apt-cache show libyade > /dev/null 2>&1 && [ "$(id -u)" -eq 0 ]; then apt-get update -qq; fi
+boost=$(apt-cache depends libyade 2>/dev/null | sed -n 's/.*libboost-[a-z-]*\([0-9][0-9]*\.[0-9][0-9]*\)\.0$/\1/p' | head -n 1)
+boost=${boost:-1.74}
 packages=(yade cmake g++ make git binutils libeigen3-dev python3-dev libopenmpi-dev libgtest-dev
-  libboost-python1.74-dev libboost-serialization1.74-dev libboost-log1.74-dev libboost-system1.74-dev
-  libboost-thread1.74-dev libboost-filesystem1.74-dev libboost-iostreams1.74-dev libboost-regex1.74-dev
-  libboost-date-time1.74-dev libboost-chrono1.74-dev libboost-atomic1.74-dev
   python3-vtk9)  # VTK's own reader checks the VTK output (checkScenarioVtk)
+for component in python serialization log system thread filesystem iostreams regex date-time chrono atomic; do
+  packages+=("libboost-$component$boost-dev")
+done
 missing=()
 for p in "${packages[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

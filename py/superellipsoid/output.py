@@ -215,7 +215,9 @@ def _particleFields(body):
 	"""Per-particle cell fields of the VTK snapshot: name -> (kind, values)."""
 	state = body.state
 	shape = body.shape if isinstance(body.shape, Superellipsoid) else None
+	colour = body.shape.color if not body.isClump else O.bodies[next(iter(body.shape.members.keys()))].shape.color
 	return {
+	        'color': ('VECTORS', list(colour)),
 	        'halfLengths': ('VECTORS', list(shape.halfLengths) if shape else [0.0, 0.0, 0.0]),
 	        'shapeIndices': ('VECTORS', list(shape.shapeIndices) + [0.0] if shape else [0.0, 0.0, 0.0]),
 	        'velocity': ('VECTORS', list(state.vel)),

@@ -5,7 +5,7 @@
 # (positive enclosed volume), and the enclosed volume (divergence theorem) is within 1 % of the exact one at the
 # default resolution (24 x 48; measured -0.71 % for the ellipsoid and the member spheres, -0.61 % for the blocky
 # shape; the previous meshes had 2 x 16 duplicated pole points and open seams there); the cell fields
-# (particle, halfLengths, shapeIndices, velocity, angularVelocity, axis) carry each particle's values.
+# (particle, color, halfLengths, shapeIndices, velocity, angularVelocity, axis) carry each particle's values.
 # Read back with VTK's own reader (python3-vtk9): the same cells and arrays; vtkFeatureEdges finds no boundary edge and
 # vtkMassProperties the same volumes. The contact network of a resting pile (wall, two super-ellipsoids, a clump):
 # one line per contact with a non-zero normal force, its normalForce equal to the interaction's; particles.pvd and
@@ -86,6 +86,7 @@ def _vtkCheck():
 	first = cells['particle'] == ellipsoid
 	check(np.allclose(cells['velocity'][first], [1, 2, 3]), "velocity field of particle %d: %s" % (ellipsoid, cells['velocity'][first][0]))
 	check(np.allclose(cells['halfLengths'][first], [0.02, 0.012, 0.008]), "halfLengths field: %s" % cells['halfLengths'][first][0])
+	check(np.allclose(cells['color'][first], O.bodies[ellipsoid].shape.color), "color field: %s" % cells['color'][first][0])
 	axis = np.array(O.bodies[blocky].state.ori * Vector3(1, 0, 0))
 	check(
 	        np.allclose(cells['axis'][cells['particle'] == blocky], axis) and np.allclose(cells['shapeIndices'][cells['particle'] == blocky], [4, 3, 0]),
@@ -135,7 +136,7 @@ def _vtkReaderCheck():
 	        mesh.GetNumberOfPolys() == len(polygons) and mesh.GetNumberOfPoints() == len(points),
 	        "VTK reads %d polygons, %d points; written %d, %d" % (mesh.GetNumberOfPolys(), mesh.GetNumberOfPoints(), len(polygons), len(points))
 	)
-	for name in ('particle', 'halfLengths', 'shapeIndices', 'velocity', 'angularVelocity', 'axis'):
+	for name in ('particle', 'color', 'halfLengths', 'shapeIndices', 'velocity', 'angularVelocity', 'axis'):
 		check(mesh.GetCellData().GetArray(name) is not None, "VTK finds no cell array %r" % name)
 	edges = vtk.vtkFeatureEdges()
 	edges.SetInputData(mesh)
