@@ -46,7 +46,7 @@ def loadRuns(folders):
 	runs = []
 	for folder in folders:
 		for path in sorted(glob.glob(os.path.join(folder, '**', 'result.json'), recursive=True)):
-			with open(path) as handle:
+			with open(path, encoding='utf-8') as handle:
 				run = json.load(handle)
 			run['path'] = path
 			runs.append(run)
@@ -171,13 +171,13 @@ def writeMarkdown(path, cases, quantities, rows):
 			)
 		lines.append("")
 	lines.append("Differences (absolute, relative) are from the reference: the se run of the case unless a reference value was supplied.")
-	with open(path, 'w') as handle:
+	with open(path, 'w', encoding='utf-8') as handle:
 		handle.write("\n".join(lines) + "\n")
 
 
 def writeCsv(path, rows):
 	"""comparison.csv: the rows of comparisonRows."""
-	with open(path, 'w', newline='') as handle:
+	with open(path, 'w', newline='', encoding='utf-8') as handle:
 		writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
 		writer.writeheader()
 		writer.writerows(rows)
@@ -289,7 +289,7 @@ def _pooledScatter(first, second):
 
 def writeStudy(folder, rows):
 	"""study.md (one table per scenario and quantity: aspect ratios down, models across) and study.csv."""
-	with open(os.path.join(folder, 'study.csv'), 'w', newline='') as handle:
+	with open(os.path.join(folder, 'study.csv'), 'w', newline='', encoding='utf-8') as handle:
 		writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
 		writer.writeheader()
 		writer.writerows(rows)
@@ -307,7 +307,7 @@ def writeStudy(folder, rows):
 			for aspect in aspects:
 				lines.append('| %g | ' % aspect + ' | '.join(_studyCell(lookup.get((aspect, model, quantity))) for model in models) + ' |')
 			lines.append('')
-	with open(os.path.join(folder, 'study.md'), 'w') as handle:
+	with open(os.path.join(folder, 'study.md'), 'w', encoding='utf-8') as handle:
 		handle.write('\n'.join(lines) + '\n')
 
 
@@ -328,8 +328,10 @@ def plotStudy(folder, rows):
 			continue
 		figure, axis = plt.subplots(figsize=(6, 4))
 		selected = [r for r in rows if r['scenario'] == scenarioName and r['quantity'] == quantity and r['mean'] is not None]
-		for model in sorted({r['model'] for r in selected}, key=modelOrder):
-			points = sorted((r['aspect'], r['mean'], r['sd'] or 0.0) for r in selected if r['model'] == model)
+		sphere = [r for r in selected if r['model'] == 'ms-1']  # every clump model is the one-sphere clump at aspect 1
+		for model in sorted({r['model'] for r in selected} - {'ms-1'}, key=modelOrder):
+			own = [r for r in selected if r['model'] == model]
+			points = sorted((r['aspect'], r['mean'], r['sd'] or 0.0) for r in own + (sphere if model != 'se' else []))
 			axis.errorbar([p[0] for p in points], [p[1] for p in points], yerr=[p[2] for p in points], marker='o', capsize=3, label=model)
 		if scenarioName == 'hopper' and quantity == 'dischargeRate':
 			beverloo = sorted(
@@ -354,7 +356,7 @@ def writeStudyOutputs(folder, runs):
 	writeStudy(folder, rows)
 	if _matplotlib():
 		plotStudy(folder, rows)
-	with open(os.path.join(folder, 'study.md')) as handle:
+	with open(os.path.join(folder, 'study.md'), encoding='utf-8') as handle:
 		print(handle.read())
 
 
@@ -384,7 +386,7 @@ def main(argv=None):
 	runs = loadRuns(options.folders)
 	references = {}
 	if options.reference:
-		with open(options.reference) as handle:
+		with open(options.reference, encoding='utf-8') as handle:
 			references = json.load(handle)
 	available = numericQuantities(runs)
 	quantities = options.quantities or available
@@ -403,7 +405,7 @@ def main(argv=None):
 		for quantity in quantities:
 			plotQuantity(os.path.join(options.out, quantity + '.png'), cases, quantity, rows)
 		plotTiming(os.path.join(options.out, 'timing.png'), cases)
-	with open(os.path.join(options.out, 'comparison.md')) as handle:
+	with open(os.path.join(options.out, 'comparison.md'), encoding='utf-8') as handle:
 		print(handle.read())
 
 

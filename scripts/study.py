@@ -155,7 +155,7 @@ def pending(out, test, allJobs):
 def writeTable(path, out, test, todo):
 	"""A yade-batch table of the jobs (strings quoted: readParamsFromTable evaluates each cell)."""
 	names = sorted({name for job in todo for name in job['columns']})
-	with open(path, 'w') as table:
+	with open(path, 'w', encoding='utf-8') as table:
 		table.write('# written by scripts/study.py: the unfinished jobs of the %s study\n' % test)
 		table.write('\t'.join(['description'] + names + ['out']) + '\n')
 		for job in todo:

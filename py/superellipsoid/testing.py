@@ -53,7 +53,7 @@ def _finishScenario(process, log, timeout):
 	"""Wait for a started scenario; return (exit status, its output)."""
 	process.wait(timeout=timeout)
 	log.close()
-	with open(log.name) as handle:
+	with open(log.name, encoding='utf-8', errors='replace') as handle:
 		return process.returncode, handle.read()
 
 

@@ -81,7 +81,7 @@ def _packingCheck():
 		        empty[key] is None and 'central region' in empty.get('undefined', {}).get(key, ''),
 		        "empty central region: %s = %r, reason %r" % (key, empty[key], empty.get('undefined', {}).get(key))
 		)
-	with open(os.path.join(folder, 'empty.log')) as handle:
+	with open(os.path.join(folder, 'empty.log'), encoding='utf-8', errors='replace') as handle:
 		printed = handle.read().split('packing result')[-1]  # the summary (progress lines may show nan)
 	check(
 	        'null (the central region is empty' in printed and ' nan' not in printed,

@@ -20,7 +20,7 @@ def _run(command, folder, name):
 	"""Run a command in `folder`; its output goes to name.log; raises YadeCheckError when it fails."""
 	with open(os.path.join(folder, name + '.log'), 'w') as log:
 		status = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=folder, env=dict(os.environ, OMP_NUM_THREADS='1'), timeout=300)
-	with open(os.path.join(folder, name + '.log')) as log:
+	with open(os.path.join(folder, name + '.log'), encoding='utf-8', errors='replace') as log:
 		output = log.read()
 	check(status == 0, "%s failed (exit %s):\n%s" % (name, status, output[-1500:]))
 	return output
@@ -64,7 +64,7 @@ def _scriptsCheck():
 	_run(study, folder, 'study')
 	finished = glob.glob(os.path.join(folder, 'study', 'packing', '*', 'result.json'))
 	check(len(finished) == 4, "study.py: %d of the 4 smoke jobs wrote result.json" % len(finished))
-	with open(os.path.join(folder, 'study', 'packing', 'compare', 'study.md')) as handle:
+	with open(os.path.join(folder, 'study', 'packing', 'compare', 'study.md'), encoding='utf-8') as handle:
 		tabulated = handle.read()
 	check(
 	        '| 2 |' in tabulated and 'ms-3' in tabulated and '(2)' in tabulated,
