@@ -16,9 +16,9 @@ quantity), ``<quantity>.png`` (values and differences per case and model) and ``
 With ``--study`` (the output of scripts/study.py: runs over aspect ratios and seeds) the seeds are replicates and
 the outputs are instead ``study.md`` and ``study.csv`` (per aspect ratio and model: mean, seed-to-seed standard deviation
 and number of seeds of each quantity; the deviation of each clump model from the super-ellipsoid in units of the
-seed scatter, (mean_ms - mean_se) / sqrt((sd_se^2 + sd_ms^2) / 2), the pooled standard deviation of the two models), ``study-<quantity>.png`` (mean +- sd against the
-aspect ratio per model; the hopper's figure has Beverloo's rate beside it) and ``study-cost.png`` (wall time per
-run and per simulated second).
+seed scatter, (mean_ms - mean_se) / sqrt((sd_se^2 + sd_ms^2) / 2), the pooled standard deviation of the two models), ``study-<scenario>-<quantity>.png`` (mean +- sd against
+the aspect ratio per model; the hopper's discharge rate has Beverloo's rate beside it) and
+``study-<scenario>-cost.png`` (wall time per simulated second, log scale).
 
 Needs Python 3 only (no YADE, no numpy); the plots need matplotlib (Debian's /usr/bin/python3 has it, as has
 ``yade -n -x scripts/compare.py ...``), without it they are skipped.
@@ -321,11 +321,12 @@ def _studyCell(row):
 
 
 def plotStudy(folder, rows):
-	"""study-<quantity>.png: mean +- sd against the aspect ratio (log scale), one line per model."""
+	"""study-<scenario>-<quantity>.png: mean +- sd against the aspect ratio (log scale), one line per model; the
+	cost (wall time per simulated second) as study-<scenario>-cost.png on a log scale."""
 	import matplotlib.pyplot as plt
 	for scenarioName, quantity in dict.fromkeys((r['scenario'], r['quantity']) for r in rows):
-		if quantity == 'wallPerSimulatedSecond':
-			continue
+		if quantity == 'wallTime':
+			continue  # runs of one protocol simulate different times: the cost is per simulated second
 		figure, axis = plt.subplots(figsize=(6, 4))
 		selected = [r for r in rows if r['scenario'] == scenarioName and r['quantity'] == quantity and r['mean'] is not None]
 		sphere = [r for r in selected if r['model'] == 'ms-1']  # every clump model is the one-sphere clump at aspect 1
@@ -342,11 +343,14 @@ def plotStudy(folder, rows):
 		axis.set_xticks([0.5, 0.67, 1, 1.5, 2, 3], ['0.5', '0.67', '1', '1.5', '2', '3'])
 		axis.minorticks_off()
 		axis.set_xlabel('aspect ratio (< 1 oblate, > 1 prolate)')
-		axis.set_ylabel(quantity if quantity != 'wallTime' else 'wall time per run [s]')
+		cost = quantity == 'wallPerSimulatedSecond'
+		if cost:
+			axis.set_yscale('log')
+		axis.set_ylabel('wall time per simulated second [s]' if cost else quantity)
 		axis.set_title(scenarioName)
 		axis.legend(fontsize=8)
 		figure.tight_layout()
-		figure.savefig(os.path.join(folder, 'study-%s-%s.png' % (scenarioName, quantity)), dpi=100)
+		figure.savefig(os.path.join(folder, 'study-%s-%s.png' % (scenarioName, 'cost' if cost else quantity)), dpi=100)
 		plt.close(figure)
 
 
