@@ -21,7 +21,7 @@ file(GLOB CHECKS CONFIGURE_DEPENDS checks/check*.py)
 foreach(_script ${CHECKS})
   get_filename_component(_name ${_script} NAME_WE)
   add_test(NAME ${_name} COMMAND yade -n -x ${_script} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(${_name} PROPERTIES LABELS check TIMEOUT 300
+  set_tests_properties(${_name} PROPERTIES LABELS check TIMEOUT 1200
     ENVIRONMENT "YADE_PREFIX=${OVERLAY_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/py;HOME=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 endforeach()
 

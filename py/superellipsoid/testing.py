@@ -25,6 +25,21 @@ def check(condition, message):
 		raise YadeCheckError(message)
 
 
+def inQuickSuite():
+	"""True under ``yade --check`` without ``--checkall``: YADE's quick checktest suite, whose checks take seconds."""
+	options = getattr(__main__, 'opts', None)
+	return bool(getattr(options, 'check', False) and not getattr(options, 'checkall', False))
+
+
+def slowCheck(name, run):
+	"""Run a check that takes minutes (`run()`), except in YADE's quick suite (``yade --check``), which skips it with a
+	message as YADE skips its own slow checks there: ctest and ``yade --checkall`` run it."""
+	if inQuickSuite():
+		print("%s: skipped under yade --check (it takes minutes): ctest and yade --checkall run it" % name)
+		return
+	run()
+
+
 def scenarioScript(name):
 	"""Path of a scenario script (e.g. 'packing.py'): the repository's scripts/ when the check runs from a checkout
 	(``yade -n -x tests/checks/...``), else the copy installed in this package (``yade --check``)."""
@@ -38,7 +53,7 @@ def scenarioScript(name):
 	raise YadeCheckError("scenario script %s not found (neither in the repository's scripts/ nor installed)" % name)
 
 
-def runLogged(command, folder, name, environment=None, timeout=300):
+def runLogged(command, folder, name, environment=None, timeout=900):
 	"""Run a command in `folder` (one OpenMP thread, `environment` added), its output into folder/name.log; return
 	(exit status, output)."""
 	with open(os.path.join(folder, name + '.log'), 'w') as log:
@@ -75,7 +90,7 @@ def _finishScenario(process, log, timeout):
 		return process.returncode, handle.read()
 
 
-def runScenarioJobs(script, jobs, folder, timeout=300):
+def runScenarioJobs(script, jobs, folder, timeout=900):
 	"""Run a scenario script in yade subprocesses, two at a time (one thread each), from `folder`.
 
 	:param jobs: {name: (arguments, extra environment)}; each job must write folder/name/result.json (``--out name``).

@@ -77,7 +77,7 @@ with open(OUTPUT, 'w') as f:
 			env = dict(os.environ)  # YADE_PREFIX, PYTHONPATH, HOME pass through
 			env['OMP_NUM_THREADS'] = str(threads)
 			proc = subprocess.run(
-			        [yade, '-j%d' % threads, '-n', '-x', path], env=env, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=120
+			        [yade, '-j%d' % threads, '-n', '-x', path], env=env, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600
 			)
 			check(
 			        proc.returncode == 0 and os.path.exists(output),

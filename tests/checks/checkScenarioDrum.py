@@ -15,7 +15,7 @@ import math
 import os
 import tempfile
 
-from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript
+from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript, slowCheck
 
 DRUM = scenarioScript('drum.py')
 REDUCED = ['--drum-diameter', '0.08', '--drum-length', '0.03', '--fill', '0.4', '--young', '1e6', '--revolutions', '0.5', '--max-startup', '1.5']
@@ -98,4 +98,4 @@ def _drumCheck():
 	check(gain > ANGLE_GAIN, "the aspect-2 angle exceeds the spheres' by %.2f deg only (expected > %g)" % (gain, ANGLE_GAIN))
 
 
-_drumCheck()
+slowCheck('checkScenarioDrum', _drumCheck)

@@ -17,7 +17,7 @@ import csv
 import os
 import tempfile
 
-from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript
+from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript, slowCheck
 
 HOPPER = scenarioScript('hopper.py')
 REDUCED = ['--aspect', '1', '--particles', '600', '--hopper-width', '0.08', '--orifice', '0.05']
@@ -65,4 +65,4 @@ def _hopperCheck():
 	check(BEVERLOO_BAND[0] < m['rateRatio'] < BEVERLOO_BAND[1], "rate / Beverloo = %.3f outside %s" % (m['rateRatio'], BEVERLOO_BAND))
 
 
-_hopperCheck()
+slowCheck('checkScenarioHopper', _hopperCheck)

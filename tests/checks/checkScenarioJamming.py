@@ -12,7 +12,7 @@
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioJamming.py
 import tempfile
 
-from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript
+from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript, slowCheck
 
 JAMMING = scenarioScript('jamming.py')
 SPHERES_PHI = (0.62, 0.655)
@@ -29,7 +29,7 @@ def _jammingCheck():
 	                'clumps': (['--particles', '40', '--model', 'ms', '--spheres', '3', '--out', 'clumps'], {}),
 	        },
 	        folder,
-	        timeout=600
+	        timeout=1200
 	)
 	for name, run in results.items():
 		m = run['measured']
@@ -59,7 +59,7 @@ def _jammingCheck():
 	                'fill': (['--initial-fill', 'nan'], 'must be a finite number > 0'),
 	        }, folder
 	)
+	print("checkScenarioJamming: passed")
 
 
-_jammingCheck()
-print("checkScenarioJamming: passed")
+slowCheck('checkScenarioJamming', _jammingCheck)

@@ -15,7 +15,7 @@ import json
 import os
 import tempfile
 
-from superellipsoid.testing import check, runScenarioJobs, scenarioScript
+from superellipsoid.testing import check, runScenarioJobs, scenarioScript, slowCheck
 
 PACKING = scenarioScript('packing.py')
 BAND = (0.55, 0.64)
@@ -90,4 +90,4 @@ def _packingCheck():
 	print("checkScenarioPacking: an empty central region gives null with its reason: %s" % empty['undefined']['packingFractionCentral'])
 
 
-_packingCheck()
+slowCheck('checkScenarioPacking', _packingCheck)

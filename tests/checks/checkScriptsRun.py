@@ -12,7 +12,7 @@ import os
 import sys
 import tempfile
 
-from superellipsoid.testing import check, runLogged, runScenarioJobs, scenarioScript
+from superellipsoid.testing import check, runLogged, runScenarioJobs, scenarioScript, slowCheck
 
 
 def _run(command, folder, name):
@@ -71,4 +71,4 @@ def _scriptsCheck():
 	print("checkScriptsRun: study.py ran 4 smoke jobs through yade-batch and resumes with none left")
 
 
-_scriptsCheck()
+slowCheck('checkScriptsRun', _scriptsCheck)
