@@ -18,7 +18,11 @@ Particles: prolate ellipsoids of aspect ratio ``--aspect`` (default 2) and volum
    centres and orientations are the initial state of every ellipsoid model: ``se`` (one super-ellipsoid, s1 = s2 = 2)
    and ``msN`` (a clump of N spheres inscribed in the ellipsoid, exact ellipsoid mass and inertia,
    ``superellipsoid.multisphere``), at rest. ``sph``, volume-equivalent spheres, settle their own bed the same way
-   (a cubic lattice with random lateral offsets).
+   (a cubic lattice with random lateral offsets). Every model's bodies are numbered in the order of their centres'
+   x (``--body-order sweep``, the default): the collider sweeps along x and creates the interactions in that order, so
+   the interaction loop then reads bodies stored near each other; ``--body-order layers`` keeps the lattice's order
+   (x fastest, then y, then z: consecutive interactions of a sweep then touch bodies a whole layer apart), which
+   costs 5-10 % more per step at 4 000 particles (README, Performance).
 2. Flow: gravity is tilted by ``--tilt`` degrees (default 40) about x (numerical damping 0): the bed avalanches
    towards the y = W wall. ``--pre-time`` simulated seconds run untimed (the flow starts, warm starts and collider
    state are established), then ``--repeats`` timed windows of ``--window`` simulated seconds each; the models' windows
@@ -72,6 +76,12 @@ def parse():
 	parser.add_argument('--seed', type=int, default=1)
 	parser.add_argument('--out', default='out')
 	parser.add_argument('--tag', default='', help="suffix of the JSON file name")
+	parser.add_argument(
+	        '--body-order',
+	        choices=('sweep', 'layers'),
+	        default='sweep',
+	        help="bodies numbered along the collider's sweep axis x, or in the settled lattice's order; default %(default)s"
+	)
 	parser.add_argument('--compare-threads', action='store_true', help="run -j1 and -j2 yade subprocesses and compare them")
 	options = parser.parse_args(sys.argv[1:])
 	options.sizeList = [int(x) for x in options.sizes.split(',') if x]
@@ -157,6 +167,8 @@ def buildFlow(model, poses, width, options, half):
 	mat = material()
 	addWalls(mat, width)
 	radius = options.diameter / 2
+	if options.body_order == 'sweep':
+		poses = sorted(poses, key=lambda pose: pose[0][0])
 	for centre, orientation in poses:
 		if model == 'se':
 			O.bodies.append(superellipsoid(centre, half, (2, 2), orientation, mat))
