@@ -23,7 +23,15 @@ foreach(_script ${CHECKS})
   add_test(NAME ${_name} COMMAND yade -n -x ${_script} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${_name} PROPERTIES LABELS check TIMEOUT 1200
     ENVIRONMENT "YADE_PREFIX=${OVERLAY_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/py;HOME=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
+  # The checks that take minutes (testing.slowCheck) start first, so that the short ones fill the cores around them.
+  file(READ ${_script} _text)
+  string(FIND "${_text}" "slowCheck(" _slow)
+  if(NOT _slow EQUAL -1)
+    set_tests_properties(${_name} PROPERTIES COST 100)
+  endif()
 endforeach()
+# The longest of them first: its 9-sphere-clump packing alone runs about 9 min on a slow 2-core machine.
+set_tests_properties(checkScenarioModels PROPERTIES COST 1000)
 
 # The ABI guard itself: the same headers compiled without one layout-changing define (YADE_MPI) must be rejected by
 # its static_assert, not accepted silently.
