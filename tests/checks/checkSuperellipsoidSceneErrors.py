@@ -1,8 +1,8 @@
 # -*- coding: utf-8
 # Invalid scene states that the plugin's functors meet inside YADE's OpenMP loops (where an exception aborts the whole
 # process: "terminate called after throwing ...") reach Python as an exception from O.step() and O.run(wait=True)
-# (or the O.wait() after it: YADE's run can return before its worker started), and the scene steps again once the
-# cause is removed:
+# (or, when YADE's O.wait() misses the worker's error because the worker had already stopped, the run stops at its
+# first step), and the scene steps again once the cause is removed:
 # (a) a super-ellipsoid too large for its periodic cell (narrower than 4 enclosing radii: two bodies would touch
 #     through two images), repaired by widening the cell;
 # (b) a body with a non-finite position (NaN), a sphere and a super-ellipsoid;
@@ -38,11 +38,33 @@ def _raises(action, exceptionType, needle, label):
 	check(False, "%s: no %s raised" % (label, exceptionType.__name__))
 
 
+def _runToEnd(steps):
+	"""O.run(steps, wait=True) and O.wait(); return whether the steps were done."""
+	end = O.iter + steps
+	O.run(steps, True)
+	O.wait()
+	return O.iter >= end
+
+
+def _refusedByRun(needle, label):
+	"""O.run(3, wait=True) must stop at its first step with RuntimeError whose message contains needle. YADE 2023.02a's
+	O.wait() returns without the worker's error when the worker failed before the wait began (pyOmega::wait returns at
+	once when the run is over; seen on a loaded machine): then the run must still have stopped without a step."""
+	start = O.iter
+	try:
+		done = _runToEnd(3)
+	except RuntimeError as error:
+		check(needle in str(error), "%s: the message lacks %r: %s" % (label, needle, error))
+		print("checkSuperellipsoidSceneErrors: %-38s -> RuntimeError: %s" % (label, str(error)[:110]))
+		return
+	check(not done and O.iter == start, "%s: no RuntimeError raised and the run went on" % label)
+	print("checkSuperellipsoidSceneErrors: %-38s -> stopped at its first step (YADE's wait() missed the error message)" % label)
+
+
 def _stepsAgain(label):
 	"""After the cause is removed the scene steps without error and stays finite."""
 	O.step()
-	O.run(5, True)
-	O.wait()  # see _periodic
+	check(_runToEnd(5), "%s: the 5 steps after the repair were not done" % label)
 	finite = all(math.isfinite(x) for b in O.bodies for x in list(b.state.pos) + list(b.state.vel))
 	check(finite, "%s: non-finite state after the scene was repaired" % label)
 
@@ -53,9 +75,7 @@ def _periodic():
 	O.periodic = True
 	O.cell.hSize = Matrix3(0.07, 0, 0, 0, 0.2, 0, 0, 0, 0.2)  # 0.07 m < 4 x 0.02 m
 	_raises(O.step, RuntimeError, 'too large for the periodic cell', 'small periodic cell, O.step()')
-	# O.run(wait=True) can return before its worker thread started (YADE 2023.02a: Omega::run does not wait for the
-	# start), the error then comes from the next O.wait()
-	_raises(lambda: (O.run(3, True), O.wait()), RuntimeError, 'too large for the periodic cell', 'small periodic cell, O.run(wait=True), O.wait()')
+	_refusedByRun('too large for the periodic cell', 'small periodic cell, O.run(wait=True)')
 	O.cell.hSize = Matrix3(0.2, 0, 0, 0, 0.2, 0, 0, 0, 0.2)
 	_stepsAgain('small periodic cell')
 
