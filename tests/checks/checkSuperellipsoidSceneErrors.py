@@ -39,10 +39,10 @@ def _raises(action, exceptionType, needle, label):
 
 
 def _runToEnd(steps):
-	"""O.run(steps, wait=True) and O.wait(); return whether the steps were done."""
+	"""O.run(steps, wait=True) (it returns when the run is over: the running flag is set before the worker starts);
+	return whether the steps were done."""
 	end = O.iter + steps
 	O.run(steps, True)
-	O.wait()
 	return O.iter >= end
 
 
