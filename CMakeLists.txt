@@ -17,19 +17,32 @@ find_package(Python3 ${YADE_PYTHON_VERSION} EXACT REQUIRED COMPONENTS Developmen
 find_package(Boost 1.74 REQUIRED COMPONENTS python${YADE_PYTHON_TAG} serialization log system thread filesystem iostreams regex date_time chrono atomic)
 find_package(MPI REQUIRED COMPONENTS CXX)
 
-# Geometry and contact math: Eigen only, fast to compile, unit-tested on its own.
+# Geometry and contact math: Eigen only, fast to compile, unit-tested on its own. Its usage requirements sit on an
+# interface target, so that the YADE translation units below compile while the math library is still being built.
+add_library(superellipsoid_math_usage INTERFACE)
+target_include_directories(superellipsoid_math_usage INTERFACE pkg/superellipsoid/math)
+target_link_libraries(superellipsoid_math_usage INTERFACE Eigen3::Eigen)
+target_compile_definitions(superellipsoid_math_usage INTERFACE EIGEN_DONT_VECTORIZE EIGEN_DONT_ALIGN EIGEN_DISABLE_UNALIGNED_ARRAY_ASSERT)
 file(GLOB MATH_SOURCES CONFIGURE_DEPENDS pkg/superellipsoid/math/*.cpp)
 add_library(superellipsoid_math STATIC ${MATH_SOURCES})
-target_include_directories(superellipsoid_math PUBLIC pkg/superellipsoid/math)
-target_link_libraries(superellipsoid_math PUBLIC Eigen3::Eigen)
-target_compile_definitions(superellipsoid_math PUBLIC EIGEN_DONT_VECTORIZE EIGEN_DONT_ALIGN EIGEN_DISABLE_UNALIGNED_ARRAY_ASSERT)
+target_link_libraries(superellipsoid_math PUBLIC superellipsoid_math_usage)
 target_compile_options(superellipsoid_math PRIVATE -Wall -Wextra)
+
+# Translation units that include YADE's headers (minutes each): object libraries, which wait for no other target, so
+# that the plugin's and the renderer's all compile in parallel; the shared libraries are linked from them afterwards.
+function(yade_objects name)
+  add_library(${name} OBJECT ${ARGN})
+  target_include_directories(${name} PRIVATE ${YADE_INCLUDE_DIRS} pkg)
+  target_compile_definitions(${name} PRIVATE ${YADE_COMPILE_DEFINITIONS} ${YADE_ABI_DEFINITIONS})
+  target_link_libraries(${name} PRIVATE superellipsoid_math_usage Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization
+    Boost::log Boost::system Boost::thread OpenMP::OpenMP_CXX MPI::MPI_CXX)
+endfunction()
 
 # The YADE plugin: thin adapters over the math library.
 file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS pkg/superellipsoid/yade/*.cpp)
-add_library(superellipsoid SHARED ${PLUGIN_SOURCES})
-target_include_directories(superellipsoid PRIVATE ${YADE_INCLUDE_DIRS} pkg)
-target_compile_definitions(superellipsoid PRIVATE ${YADE_COMPILE_DEFINITIONS} ${YADE_ABI_DEFINITIONS})
+yade_objects(superellipsoid_objects ${PLUGIN_SOURCES})
+target_link_libraries(superellipsoid_objects PRIVATE Boost::filesystem Boost::iostreams Boost::regex)
+add_library(superellipsoid SHARED $<TARGET_OBJECTS:superellipsoid_objects>)
 target_link_directories(superellipsoid PRIVATE ${YADE_LIB_DIR})
 target_link_libraries(superellipsoid PRIVATE superellipsoid_math yade pkg_common pkg_dem
   Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization Boost::log Boost::system Boost::thread Boost::filesystem
@@ -42,9 +55,9 @@ find_package(Qt5 COMPONENTS Core Gui QUIET)
 find_package(OpenGL QUIET)
 find_package(GLUT QUIET)
 if(Qt5_FOUND AND OPENGL_FOUND AND OPENGL_GLU_FOUND AND GLUT_FOUND)
-  add_library(superellipsoid_gl SHARED pkg/superellipsoid/gl/Gl1_Superellipsoid.cpp)
-  target_include_directories(superellipsoid_gl PRIVATE ${YADE_INCLUDE_DIRS} pkg)
-  target_compile_definitions(superellipsoid_gl PRIVATE ${YADE_COMPILE_DEFINITIONS} ${YADE_ABI_DEFINITIONS})
+  yade_objects(superellipsoid_gl_objects pkg/superellipsoid/gl/Gl1_Superellipsoid.cpp)
+  target_link_libraries(superellipsoid_gl_objects PRIVATE Qt5::Core Qt5::Gui OpenGL::GL OpenGL::GLU GLUT::GLUT)
+  add_library(superellipsoid_gl SHARED $<TARGET_OBJECTS:superellipsoid_gl_objects>)
   target_link_directories(superellipsoid_gl PRIVATE ${YADE_LIB_DIR})
   target_link_libraries(superellipsoid_gl PRIVATE superellipsoid superellipsoid_math yade pkg_common
     Qt5::Core Qt5::Gui OpenGL::GL OpenGL::GLU GLUT::GLUT Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization

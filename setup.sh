@@ -35,7 +35,8 @@ packages=(yade cmake g++ make git binutils libeigen3-dev python3-dev libopenmpi-
   python3-vtk9  # VTK's own reader checks the VTK output (checkScenarioVtk)
   qtbase5-dev freeglut3-dev libglu1-mesa-dev  # the GUI renderer (Gl1_Superellipsoid), built only when they are present
   xvfb xauth  # headless snapshots (scripts/render.py) and the GUI checks
-  openmpi-bin python3-mpi4py)  # yade.mpy runs (tests/mpi)
+  openmpi-bin python3-mpi4py  # yade.mpy runs (tests/mpi)
+  ccache)  # a re-run, or a build of another checkout of the same sources, recompiles nothing that is unchanged
 for component in python serialization log system thread filesystem iostreams regex date-time chrono atomic; do
   packages+=("libboost-$component$boost-dev")
 done
@@ -67,7 +68,10 @@ fi
 
 echo "== configuring and building in $build_dir"
 mkdir -p "$build_dir"
-cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DYADE_SOURCE_DIR="$src_dir" > "$build_dir/configure.log" 2>&1 \
+compiler_launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=)
+# Paths relative to the checkout in ccache's keys: every checkout shares the cache.
+if command -v ccache > /dev/null; then compiler_launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); export CCACHE_BASEDIR="$here"; fi
+cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DYADE_SOURCE_DIR="$src_dir" "${compiler_launcher[@]}" > "$build_dir/configure.log" 2>&1 \
   || { cat "$build_dir/configure.log" >&2; die "configure failed (log above)"; }
 cmake --build "$build_dir" -j "$jobs"
 

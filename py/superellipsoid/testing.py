@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -91,21 +92,42 @@ def _finishScenario(process, log, timeout):
 
 
 def runScenarioJobs(script, jobs, folder, timeout=900):
-	"""Run a scenario script in yade subprocesses, two at a time (one thread each), from `folder`.
+	"""Run a scenario script in yade subprocesses (one thread each) from `folder`, two at a time: the next job starts as
+	soon as a running one ends, so list the longest first.
 
 	:param jobs: {name: (arguments, extra environment)}; each job must write folder/name/result.json (``--out name``).
-	:return: {name: result.json as a dict}; raises YadeCheckError naming the log of a job that failed, or if a
-	   result.json is not strict JSON (NaN).
+	:param timeout: the longest a job may run [s].
+	:return: {name: result.json as a dict}, in the order of `jobs`; raises YadeCheckError naming the log of a job that
+	   failed or timed out (the other running jobs are then stopped), or if a result.json is not strict JSON (NaN).
 	"""
-	results, names = {}, list(jobs)
-	for start in range(0, len(names), 2):
-		running = {name: _startScenario(script, jobs[name][0], folder, name, jobs[name][1]) for name in names[start:start + 2]}
-		for name, (process, log) in running.items():
-			status, _ = _finishScenario(process, log, timeout)
-			check(status == 0, "%s %s failed (exit %s), see %s" % (os.path.basename(script), name, status, log.name))
-			results[name] = loadStrictJson(os.path.join(folder, name, 'result.json'))
-			checkPictures(script, os.path.join(folder, name))
-	return results
+	waiting, running, results = list(jobs), {}, {}
+	try:
+		while waiting or running:
+			while waiting and len(running) < 2:
+				name = waiting.pop(0)
+				running[name] = _startScenario(script, jobs[name][0], folder, name, jobs[name][1]) + (time.monotonic(),)
+			for name, (process, log, started) in list(running.items()):
+				if process.poll() is None:
+					check(
+					        time.monotonic() - started < timeout,
+					        "%s %s did not end within %d s, see %s" % (os.path.basename(script), name, timeout, log.name)
+					)
+					continue
+				del running[name]
+				log.close()
+				check(
+				        process.returncode == 0,
+				        "%s %s failed (exit %s), see %s" % (os.path.basename(script), name, process.returncode, log.name)
+				)
+				results[name] = loadStrictJson(os.path.join(folder, name, 'result.json'))
+				checkPictures(script, os.path.join(folder, name))
+			time.sleep(0.2)
+	finally:
+		for process, log, _ in running.values():
+			process.kill()
+			process.wait()
+			log.close()
+	return {name: results[name] for name in jobs}
 
 
 FIGURES = {'packing': ['packing-bed.png'], 'drum': ['drum-bed.png'], 'hopper': ['hopper-discharge.png', 'hopper-mass.png'], 'jamming': ['jamming-cell.png']}

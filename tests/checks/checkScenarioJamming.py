@@ -23,9 +23,10 @@ def _jammingCheck():
 	folder = tempfile.mkdtemp(prefix='checkScenarioJamming')
 	base = ['--particles', '100']
 	results = runScenarioJobs(
-	        JAMMING, {
+	        JAMMING,
+	        {
+	                'prolate': (base + ['--aspect', '1.5', '--out', 'prolate'], {}),  # the longest first
 	                'spheres': (base + ['--aspect', '1', '--out', 'spheres'], {}),
-	                'prolate': (base + ['--aspect', '1.5', '--out', 'prolate'], {}),
 	                'clumps': (['--particles', '40', '--model', 'ms', '--spheres', '3', '--out', 'clumps'], {}),
 	        },
 	        folder,

@@ -22,7 +22,7 @@ from superellipsoid.testing import check, runScenarioJobs, scenarioScript, slowC
 
 PACKING = scenarioScript('packing.py')
 BED = ['--particles', '200', '--width', '6', '--max-time', '1.5', '--aspect', '1.5', '--seed', '1']
-MODELS = {'se': ['--model', 'se'], 'ms9': ['--model', 'ms', '--spheres', '9'], 'ms3': ['--model', 'ms', '--spheres', '3']}
+MODELS = {'ms9': ['--model', 'ms', '--spheres', '9'], 'se': ['--model', 'se'], 'ms3': ['--model', 'ms', '--spheres', '3']}  # longest first
 TOLERANCE = {'packingFraction': 0.02, 'packingFractionCentral': 0.03, 'coordinationNumber': 0.3}
 MARGIN_N3 = 0.03
 

@@ -109,9 +109,6 @@ void Bo1_Superellipsoid_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Boun
 namespace yade {
 
 namespace {
-	// Rotation angle [rad] between two unit quaternions.
-	Real rotationAngle(const Quaternionr& a, const Quaternionr& b) { return 2 * math::acos(math::min(Real(1), math::abs(a.dot(b)))); }
-
 	// Narrowest width [m] of a periodic cell: the distance between its opposite faces, volume / face area.
 	Real narrowestCellWidth(const Cell& cell)
 	{
@@ -217,6 +214,9 @@ void SuperellipsoidCollider::action()
 	shareWithFunctors();
 	InsertionSortCollider::action();
 	functorErrors::rethrowRecorded();
+	rotatingBodies.clear();
+	for (const auto& b : *scene->bodies)
+		if (b && b->bound && dynamic_cast<const Superellipsoid*>(b->shape.get())) rotatingBodies.push_back(b->id);
 }
 
 void SuperellipsoidCollider::refuseInvalidScene() const
@@ -261,9 +261,12 @@ void SuperellipsoidCollider::shareWithFunctors()
 bool SuperellipsoidCollider::isActivated()
 {
 	if (InsertionSortCollider::isActivated()) return true;
-	for (const auto& b : *scene->bodies) {
-		if (!b || !b->shape || !b->bound || !dynamic_cast<const Superellipsoid*>(b->shape.get())) continue;
-		if (size_t(b->id) >= boundOrientations.size() || rotationAngle(boundOrientations[b->id], b->state->ori) > rotationMargin) return true;
+	// rotated by more than the margin: |q0.q| = cos(angle / 2) below cos(margin / 2), without an acos per body
+	const Real cosHalfMargin = math::cos(0.5 * rotationMargin);
+	for (const Body::id_t id : rotatingBodies) {
+		if (size_t(id) >= scene->bodies->size()) return true; // bodies cleared since the last run
+		const auto& b = (*scene->bodies)[id];
+		if (b && math::abs(boundOrientations[id].dot(b->state->ori)) < cosHalfMargin) return true;
 	}
 	return false;
 }

@@ -101,6 +101,7 @@ private:
 	shared_ptr<const std::vector<unsigned char>> coplanarEdges; // found again whenever the set of facet bodies changes
 	size_t                                       facetsOfTable { 0 };
 	std::vector<Quaternionr>                     boundOrientations;
+	std::vector<Body::id_t>                      rotatingBodies; // the super-ellipsoids bounded by the last run, watched by isActivated
 
 public:
 	// clang-format off
