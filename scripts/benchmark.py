@@ -10,7 +10,9 @@ Scene (the same for every model and size)
 -----------------------------------------
 Particles: prolate ellipsoids of aspect ratio ``--aspect`` (default 2) and volume-equivalent diameter ``--diameter``
 (0.01 m), FrictMat E = 1e7 Pa, nu = 0.3, rho = 2500 kg/m^3, friction 0.5, restitution 0.5, Hertz-Mindlin
-(``superellipsoid.engines``), each model at its own time step ``criticalTimeStep()``.
+(``superellipsoid.engines``), each model at its own time step ``criticalTimeStep()``, the collider's verlet distance
+``--verlet`` times the smallest half-length or sphere radius (default 0.1, as ``engines()``; several values, e.g.
+``--verlet 0.5,0.1``, run every model at each, in the same alternation, named model@value).
 
 1. Bed: N ellipsoids on a lattice (long axes along x, each tilted by up to 15 deg about a random axis, random seed
    ``--seed``) in a box of five :yref:`Wall`s with a square floor (footprint about twice the height) settle under
@@ -82,6 +84,12 @@ def parse():
 	        default='sweep',
 	        help="bodies numbered along the collider's sweep axis x, or in the settled lattice's order; default %(default)s"
 	)
+	parser.add_argument(
+	        '--verlet',
+	        default='0.1',
+	        help="the collider's verlet distance relative to the smallest half-length or sphere radius, comma separated; "
+	        "with several values every model runs at each, named model@value (an A/B in one process); default %(default)s"
+	)
 	parser.add_argument('--compare-threads', action='store_true', help="run -j1 and -j2 yade subprocesses and compare them")
 	options = parser.parse_args(sys.argv[1:])
 	options.sizeList = [int(x) for x in options.sizes.split(',') if x]
@@ -89,7 +97,22 @@ def parse():
 	for m in options.modelList:
 		if m not in MODELS:
 			parser.error("unknown model %r (choose from %s)" % (m, ', '.join(MODELS)))
+	try:
+		verlets = [float(v) for v in options.verlet.split(',') if v]
+	except ValueError:
+		parser.error("--verlet takes numbers, got %r" % options.verlet)
+	if not verlets or not all(math.isfinite(v) and v >= 0 for v in verlets):
+		parser.error("--verlet takes finite numbers >= 0, got %r" % options.verlet)
+	options.verletOf = {m: verlets[0] for m in options.modelList}
+	if len(verlets) > 1:
+		options.verletOf = {'%s@%g' % (m, v): v for m in options.modelList for v in verlets}
+		options.modelList = list(options.verletOf)
 	return options
+
+
+def baseModel(name):
+	"""The particle model of a run's name (se, ms5, sph; runs at several verlet distances are named model@value)."""
+	return name.split('@')[0]
 
 
 def material():
@@ -159,10 +182,11 @@ def residentBytes():
 		return int(handle.read().split()[1]) * os.sysconf('SC_PAGE_SIZE')
 
 
-def buildFlow(model, poses, width, options, half):
+def buildFlow(name, poses, width, options, half):
 	"""Build the model's scene from the settled poses (at rest) with tilted gravity; return (particle count, memory
 	figures): resident bytes added by the bodies per particle, and by the interactions (created by the pre-flow) per
 	real contact and per interaction (potential pairs included)."""
+	model = baseModel(name)
 	before = residentBytes()
 	mat = material()
 	addWalls(mat, width)
@@ -178,7 +202,7 @@ def buildFlow(model, poses, width, options, half):
 			multisphere(centre, half, int(model[2:]), orientation, mat)
 	withBodies = residentBytes()
 	tilt = math.radians(options.tilt)
-	O.engines = engines(gravity=(0, GRAVITY * math.sin(tilt), -GRAVITY * math.cos(tilt)), damping=0.0, restitution=0.5)
+	O.engines = engines(gravity=(0, GRAVITY * math.sin(tilt), -GRAVITY * math.cos(tilt)), damping=0.0, restitution=0.5, verletDist=-options.verletOf[name])
 	O.dt = criticalTimeStep()
 	O.run(int(math.ceil(options.pre_time / O.dt)), True)
 	interactionBytes, real = residentBytes() - withBodies, realContacts()
@@ -222,7 +246,7 @@ def runSize(count, options, scenes):
 	half = scenario.halfLengthsFor(options.aspect, options.diameter, 2.0)
 	print("size %d: settling the beds ..." % count, flush=True)
 	beds = {}
-	for kind in sorted({'sph' if m == 'sph' else 'ell' for m in options.modelList}):
+	for kind in sorted({'sph' if baseModel(m) == 'sph' else 'ell' for m in options.modelList}):
 		O.switchToScene(scenes['bed'])
 		O.resetThisScene()
 		beds[kind] = settleBed(kind, count, options, half)
@@ -233,7 +257,7 @@ def runSize(count, options, scenes):
 		O.switchToScene(scenes[model])
 		O.resetThisScene()
 		start = time.time()
-		poses, width = beds['sph' if model == 'sph' else 'ell']
+		poses, width = beds['sph' if baseModel(model) == 'sph' else 'ell']
 		particles, memory = buildFlow(model, poses, width, options, half)
 		models[model] = {'particles': particles, 'bodies': len(O.bodies), 'dt': O.dt, 'windows': [], 'memory': memory}
 		print(
@@ -277,7 +301,7 @@ def runSize(count, options, scenes):
 		        'peakResidentMB': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
 		}
 		row.update(data['memory'])
-		if model == 'se':
+		if baseModel(model) == 'se':
 			row['newtonMeanIterationsPerPair'] = median([x['newton']['meanIterations'] for x in w])
 			row['newtonMaxIterationsPerPair'] = max(x['newton']['maxIterations'] for x in w)
 			row['newtonFailures'] = sum(x['newton']['failures'] for x in w)

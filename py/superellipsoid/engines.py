@@ -22,7 +22,7 @@ def engines(
         normalStiffness=0.0,
         relativeTolerance=None,
         maxIterations=None,
-        verletDist=-0.5
+        verletDist=-0.1
 ):
 	"""The full engine list for super-ellipsoids, spheres and multi-sphere clumps against walls, facets and boxes.
 
@@ -37,7 +37,10 @@ def engines(
 	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).
 	:param int maxIterations: Newton iteration cap; None: the functors' default (30).
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
-	    radius; 0 runs the collider every step.
+	    radius; 0 runs the collider every step. The default, 0.1 of the smallest size (YADE's own is 0.5), keeps fewer
+	    potential pairs for the interaction loop to visit each step (a third fewer for aspect-2 ellipsoids, three
+	    quarters fewer for spheres, four fifths for clumps of 5-9 spheres) while the collider, run more often, stays
+	    at 0.2-2.2 % of the step (README, Performance).
 	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, NewtonIntegrator]; the collider
 	    is labelled ``collider`` (as in YADE's default engines, and as yade.mpy expects: see :func:`prepareForMpy`), the
 	    loop ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.

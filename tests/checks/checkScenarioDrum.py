@@ -5,8 +5,8 @@
 #     criterion; the bed (centroid) angle starts near 0 (still bed) and then stays steady: the means over the two halves of the
 #     measurement differ by less than 3 standard errors of such a difference (from the samples' own scatter); the driving torque balances the weight's moment about the axis
 #     within TORQUE_BALANCE; the fitted surface angle and the centroid angle agree within ANGLE_METHODS;
-# (c) the elongated particles have a larger dynamic angle of repose than the spheres, by at least ANGLE_GAIN
-#     (interlocking of elongated particles, You & Zhao 2018 and the drum literature);
+# (c) the elongated particles have a larger dynamic angle of repose than the spheres (bed centroid angle), by at least
+#     ANGLE_GAIN (interlocking of elongated particles, You & Zhao 2018 and the drum literature);
 # (d) impossible inputs (fill > 1, a drum narrower than 5 particle lengths, --particles) exit non-zero with a message
 #     before any simulation.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioDrum.py
@@ -23,7 +23,11 @@ CORRELATION_SAMPLES = 3
 """Samples over which the angle samples stay correlated (1/20 revolution): the standard error of a mean of n samples is
 std / sqrt(n / CORRELATION_SAMPLES)."""
 ANGLE_GAIN = 2.0
-"""Smallest excess of the aspect-2 angle over the spheres' [deg]."""
+"""Smallest excess of the aspect-2 bed angle over the spheres' [deg], from the centroid angles: measured over seeds 1-4
+(seed 1 also with the earlier verlet distance, which changes the run at round-off level) 5.51, 4.65, 3.54, 5.05, 5.37
+(mean 4.8, standard deviation 0.7), so 2.0 lies 3.8 standard deviations below. The fitted surface angle of this
+small drum is no estimator for it: its gains were 6.68, 0.95, 0.98, 2.93, 2.35 (standard deviation 2.3) over the same
+runs, its samples scattering by 5-9 deg."""
 ANGLE_METHODS = 12.0
 """Largest difference between the fitted and the centroid angle [deg]. They are different estimators: in this small
 drum the centroid angle runs 4.8-6.1 deg (spheres) and 7.7-8.6 deg (aspect 2) above the fitted surface angle over
@@ -93,9 +97,12 @@ def _drumCheck():
 		        abs(m['angleOfRepose'] - m['angleFromCentroid']) < ANGLE_METHODS,
 		        "%s: fitted %.2f and centroid %.2f angles disagree" % (name, m['angleOfRepose'], m['angleFromCentroid'])
 		)
-	gain = measured['prolate']['angleOfRepose'] - measured['spheres']['angleOfRepose']
-	print("checkScenarioDrum: aspect 2 - spheres = %.2f deg" % gain)
-	check(gain > ANGLE_GAIN, "the aspect-2 angle exceeds the spheres' by %.2f deg only (expected > %g)" % (gain, ANGLE_GAIN))
+	gain = measured['prolate']['angleFromCentroid'] - measured['spheres']['angleFromCentroid']
+	print(
+	        "checkScenarioDrum: aspect 2 - spheres = %.2f deg (centroid angles; fitted surface angles: %.2f deg)" %
+	        (gain, measured['prolate']['angleOfRepose'] - measured['spheres']['angleOfRepose'])
+	)
+	check(gain > ANGLE_GAIN, "the aspect-2 bed angle exceeds the spheres' by %.2f deg only (expected > %g)" % (gain, ANGLE_GAIN))
 
 
 slowCheck('checkScenarioDrum', _drumCheck)
