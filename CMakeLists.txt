@@ -28,25 +28,26 @@ add_library(superellipsoid_math STATIC ${MATH_SOURCES})
 target_link_libraries(superellipsoid_math PUBLIC superellipsoid_math_usage)
 target_compile_options(superellipsoid_math PRIVATE -Wall -Wextra)
 
-# Translation units that include YADE's headers (minutes each): object libraries, which wait for no other target, so
-# that the plugin's and the renderer's all compile in parallel; the shared libraries are linked from them afterwards.
-function(yade_objects name)
-  add_library(${name} OBJECT ${ARGN})
-  target_include_directories(${name} PRIVATE ${YADE_INCLUDE_DIRS} pkg)
-  target_compile_definitions(${name} PRIVATE ${YADE_COMPILE_DEFINITIONS} ${YADE_ABI_DEFINITIONS})
-  target_link_libraries(${name} PRIVATE superellipsoid_math_usage Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization
-    Boost::log Boost::system Boost::thread OpenMP::OpenMP_CXX MPI::MPI_CXX)
+# A library of translation units that include YADE's headers (minutes each). They compile as an object library
+# (NAME_objects), which waits for no other target, so that the plugin's and the renderer's all compile in parallel;
+# the shared library NAME is linked from it afterwards. IMPORTED: further imported targets whose headers the sources
+# use; LINK: the project's own libraries NAME links besides the math library and YADE's.
+function(yade_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;IMPORTED;LINK" ${ARGN})
+  set(_usage Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization Boost::log Boost::system Boost::thread
+    OpenMP::OpenMP_CXX MPI::MPI_CXX ${ARG_IMPORTED})
+  add_library(${name}_objects OBJECT ${ARG_SOURCES})
+  target_include_directories(${name}_objects PRIVATE ${YADE_INCLUDE_DIRS} pkg)
+  target_compile_definitions(${name}_objects PRIVATE ${YADE_COMPILE_DEFINITIONS} ${YADE_ABI_DEFINITIONS})
+  target_link_libraries(${name}_objects PRIVATE superellipsoid_math_usage ${_usage})
+  add_library(${name} SHARED $<TARGET_OBJECTS:${name}_objects>)
+  target_link_directories(${name} PRIVATE ${YADE_LIB_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} superellipsoid_math yade pkg_common ${_usage})
 endfunction()
 
 # The YADE plugin: thin adapters over the math library.
 file(GLOB PLUGIN_SOURCES CONFIGURE_DEPENDS pkg/superellipsoid/yade/*.cpp)
-yade_objects(superellipsoid_objects ${PLUGIN_SOURCES})
-target_link_libraries(superellipsoid_objects PRIVATE Boost::filesystem Boost::iostreams Boost::regex)
-add_library(superellipsoid SHARED $<TARGET_OBJECTS:superellipsoid_objects>)
-target_link_directories(superellipsoid PRIVATE ${YADE_LIB_DIR})
-target_link_libraries(superellipsoid PRIVATE superellipsoid_math yade pkg_common pkg_dem
-  Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization Boost::log Boost::system Boost::thread Boost::filesystem
-  Boost::iostreams Boost::regex OpenMP::OpenMP_CXX MPI::MPI_CXX)
+yade_library(superellipsoid SOURCES ${PLUGIN_SOURCES} IMPORTED Boost::filesystem Boost::iostreams Boost::regex LINK pkg_dem)
 set_target_properties(superellipsoid PROPERTIES INSTALL_RPATH "${YADE_LIB_DIR}" BUILD_WITH_INSTALL_RPATH ON)
 
 # The GUI renderer: its own library, built only when Qt5, OpenGL and GLUT are present, so that the core plugin needs none
@@ -55,13 +56,8 @@ find_package(Qt5 COMPONENTS Core Gui QUIET)
 find_package(OpenGL QUIET)
 find_package(GLUT QUIET)
 if(Qt5_FOUND AND OPENGL_FOUND AND OPENGL_GLU_FOUND AND GLUT_FOUND)
-  yade_objects(superellipsoid_gl_objects pkg/superellipsoid/gl/Gl1_Superellipsoid.cpp)
-  target_link_libraries(superellipsoid_gl_objects PRIVATE Qt5::Core Qt5::Gui OpenGL::GL OpenGL::GLU GLUT::GLUT)
-  add_library(superellipsoid_gl SHARED $<TARGET_OBJECTS:superellipsoid_gl_objects>)
-  target_link_directories(superellipsoid_gl PRIVATE ${YADE_LIB_DIR})
-  target_link_libraries(superellipsoid_gl PRIVATE superellipsoid superellipsoid_math yade pkg_common
-    Qt5::Core Qt5::Gui OpenGL::GL OpenGL::GLU GLUT::GLUT Python3::Python Boost::python${YADE_PYTHON_TAG} Boost::serialization
-    Boost::log Boost::system Boost::thread MPI::MPI_CXX OpenMP::OpenMP_CXX)
+  yade_library(superellipsoid_gl SOURCES pkg/superellipsoid/gl/Gl1_Superellipsoid.cpp
+    IMPORTED Qt5::Core Qt5::Gui OpenGL::GL OpenGL::GLU GLUT::GLUT LINK superellipsoid)
   set_target_properties(superellipsoid_gl PROPERTIES INSTALL_RPATH "$ORIGIN;${YADE_LIB_DIR}" BUILD_WITH_INSTALL_RPATH ON)
   set(SUPERELLIPSOID_GL_TARGET superellipsoid_gl)
 else()
