@@ -34,8 +34,8 @@ Python also evicts the loop's data from the caches, as the other engines of a re
 deepest-point solves) and per solve (half of it); they count every Newton call (near pairs without contact too).
 
 Modes and kinds are alternated (A B A B ...) ``--repeats`` times; medians are reported. Output: a table on stdout and
-``<out>/bench_contacts.json``. Targets: warm ellipsoid <= 10x sphere-sphere per contact, <= 30x for
-indices up to 8; mean warm Newton iterations <= 3 per solve.
+``<out>/bench_contacts.json``. Targets (of the scale issue): warm ellipsoid (s = 2) <= 4x sphere-sphere per
+contact, <= 10x for indices up to 8; mean warm Newton iterations <= 3 per solve.
 """
 import argparse
 import datetime
@@ -347,7 +347,7 @@ def main():
 	for row in rows:
 		if row['shapeIndex'] is None:
 			continue
-		limit = 10.0 if row['shapeIndex'] == 2 else 30.0
+		limit = 4.0 if row['shapeIndex'] == 2 else 10.0
 		ratio = row['warm-moving']['ratioToSphere']
 		targets.append({'target': 'warm (moving) s=%g <= %gx sphere-sphere' % (row['shapeIndex'], limit), 'value': ratio, 'pass': ratio <= limit})
 		its = row['warm-moving']['meanIterationsPerSolve']

@@ -115,6 +115,14 @@ int main()
 			       PairWarmStart warm = k.warm;
 			       return superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, warm);
 		       }));
+		report("radii", measure(pairs, repeats, [](const Pair& k) {
+			       PairWarmStart    warm = k.warm;
+			       ContactPoint     c    = superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, warm);
+			       const HertzRadii r
+			               = contactHertzRadii(surfaceAt(k.s1, k.p1, c.point1), surfaceAt(k.s2, k.moved2, c.point2), c.normal, c.depth, 0);
+			       c.depth += r.forceRadius;
+			       return c;
+		       }));
 		report("check", measure(pairs, repeats, [](const Pair& k) {
 			       ContactPoint c;
 			       c.depth = mayOverlap(k.s1, k.p1, k.s2, k.moved2);

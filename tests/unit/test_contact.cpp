@@ -944,53 +944,55 @@ TEST(Box, RandomPosesIncludingInsideStayFinite)
 
 TEST(Hertz, SpheresEllipsoidAndFlatClosedForms)
 {
-	const double      r1 = 0.5, r2 = 0.2, depth = 1e-4;
-	const Vec3        n     = Vec3(1, 2, -2).normalized();
-	const Pose        p1    = pose(Vec3(0.1, 0.2, 0.3), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitY())));
-	const Pose        p2    = pose(p1.position + (r1 + r2) * n);
-	const Vec3        touch = p1.position + r1 * n;
-	const ShapeParams s1 = sphere(r1), s2 = sphere(r2);
-	const PlacedShape b1 { &s1, p1.orientation }, b2 { &s2, p2.orientation };
-	const Mat3        K1 = globalCurvature(s1, p1, touch), K2 = globalCurvature(s2, p2, touch);
-	const HertzRadii  pair = contactHertzRadii(K1, K2, n, depth, 1e-6, b1, &b2);
+	const double         r1 = 0.5, r2 = 0.2, depth = 1e-4;
+	const Vec3           n     = Vec3(1, 2, -2).normalized();
+	const Pose           p1    = pose(Vec3(0.1, 0.2, 0.3), Quat(Eigen::AngleAxisd(1.0, Vec3::UnitY())));
+	const Pose           p2    = pose(p1.position + (r1 + r2) * n);
+	const Vec3           touch = p1.position + r1 * n;
+	const ShapeParams    s1 = sphere(r1), s2 = sphere(r2);
+	const ContactSurface b1 = surfaceAt(s1, p1, touch), b2 = surfaceAt(s2, p2, touch);
+	const HertzRadii     pair = contactHertzRadii(b1, b2, n, depth, 1e-6);
 	EXPECT_NEAR(pair.forceRadius, r1 * r2 / (r1 + r2), 1e-12);
 	EXPECT_NEAR(pair.contactRadius, r1 * r2 / (r1 + r2), 1e-12);
-	EXPECT_NEAR(contactHertzRadii(K1, Mat3::Zero(), n, depth, 1e-6, b1).forceRadius, r1, 1e-12);
-	EXPECT_EQ(contactHertzRadii(K1, K2, n, depth, 0.3, b1, &b2).forceRadius, 0.3);
+	EXPECT_NEAR(contactHertzRadii(b1, ContactSurface {}, n, depth, 1e-6).forceRadius, r1, 1e-12);
+	EXPECT_NEAR(contactHertzRadii(ContactSurface {}, b1, n, depth, 1e-6).forceRadius, r1, 1e-12);
+	EXPECT_EQ(contactHertzRadii(b1, b2, n, depth, 0.3).forceRadius, 0.3);
+	// a sphere flagged as such (constant curvature) gives the same radii as its shape's curvature tensor
+	const HertzRadii flagged = contactHertzRadii(surfaceAt(s1, p1, touch, true), surfaceAt(s2, p2, touch, true), n, depth, 1e-6);
+	EXPECT_NEAR(flagged.forceRadius, pair.forceRadius, 1e-12);
+	EXPECT_NEAR(flagged.contactRadius, pair.contactRadius, 1e-12);
 	// rotated ellipsoid at the end of its a axis on a flat: principal curvatures a/b^2, a/c^2, Hertz's elliptical solution
 	const double      a = 0.6, b = 0.3, c = 0.2;
 	const ShapeParams e        = shape(a, b, c, 2, 2);
 	const Pose        pe       = pose(Vec3(1, 1, 1), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized())));
 	const Vec3        axis     = pe.orientation * Vec3::UnitX();
 	const Vec3        tip      = pe.position + a * axis * (1 + 1e-9); // slightly off the surface: projected back
-	const Mat3        Ke       = globalCurvature(e, pe, tip);
 	const HertzRadii  expected = ellipticalHertz(a / (b * b), a / (c * c), depth, 1e300, 1e300);
-	const HertzRadii  got      = contactHertzRadii(Ke, Mat3::Zero(), axis, depth, 1e-6, { &e, pe.orientation });
+	const HertzRadii  got      = contactHertzRadii(ContactSurface {}, surfaceAt(e, pe, tip), axis, depth, 1e-6);
 	EXPECT_NEAR(got.forceRadius / expected.forceRadius, 1, 1e-7);
 	EXPECT_NEAR(got.contactRadius / expected.contactRadius, 1, 1e-7);
-	EXPECT_NEAR((pe.orientation * Vec3::UnitY()).dot(Ke * (pe.orientation * Vec3::UnitY())), a / (b * b), 1e-7);
 }
 
 TEST(Hertz, FlatFacesAreBoundedByTheBodysWidth)
 {
 	// a blocky particle lying on its large face: zero curvature at the face centre, the contact as wide as the face
-	const ShapeParams block = shape(0.3, 0.2, 0.1, 8, 8);
-	const Quat        turn(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
-	const Vec3        down = -Vec3::UnitZ();
-	const Mat3        K    = globalCurvature(block, pose(Vec3::Zero(), turn), Vec3(0, 0, -0.1));
-	EXPECT_LT(K.norm(), 1e-9);
+	const ShapeParams    block = shape(0.3, 0.2, 0.1, 8, 8);
+	const Quat           turn(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+	const Vec3           down = -Vec3::UnitZ();
+	const ContactSurface face = surfaceAt(block, pose(Vec3::Zero(), turn), Vec3(0, 0, -0.1));
+	EXPECT_LT(curvatureTensor(block, face.localPoint).norm(), 1e-9);
 	for (double depth : { 1e-5, 1e-4 }) {
-		const HertzRadii r = contactHertzRadii(K, Mat3::Zero(), down, depth, 1e-6, { &block, turn });
+		const HertzRadii r = contactHertzRadii(ContactSurface {}, face, down, depth, 1e-6);
 		// curvatures depth/0.3^2 and depth/0.2^2 along the face's axes, whatever the turn about the normal
 		const HertzRadii expected = ellipticalHertz(depth / 0.09, depth / 0.04, depth, 1e300, 1e300);
 		EXPECT_NEAR(r.forceRadius / expected.forceRadius, 1, 1e-9) << depth;
 		EXPECT_NEAR(r.contactRadius / expected.contactRadius, 1, 1e-9) << depth;
 	}
 	// the narrower of two bodies bounds the contact
-	const ShapeParams narrow = shape(0.05, 0.05, 0.1, 8, 8);
-	const PlacedShape other { &narrow, turn };
-	const HertzRadii  both     = contactHertzRadii(K, Mat3::Zero(), down, 1e-4, 1e-6, { &block, turn }, &other);
-	const HertzRadii  expected = ellipticalHertz(1e-4 / 0.0025, 1e-4 / 0.0025, 1e-4, 1e300, 1e300);
+	const ShapeParams    narrow   = shape(0.05, 0.05, 0.1, 8, 8);
+	const ContactSurface other    = surfaceAt(narrow, pose(Vec3(0, 0, -0.2), turn), Vec3(0, 0, -0.1));
+	const HertzRadii     both     = contactHertzRadii(other, face, down, 1e-4, 1e-6);
+	const HertzRadii     expected = ellipticalHertz(1e-4 / 0.0025, 1e-4 / 0.0025, 1e-4, 1e300, 1e300);
 	EXPECT_NEAR(both.forceRadius / expected.forceRadius, 1, 1e-9);
 }
 
@@ -1006,13 +1008,11 @@ TEST(Hertz, EllipsoidPairsOfAspectOneToFiveMatchTheEllipticalSolution)
 		const Vec3        n     = Vec3::UnitZ();
 		const Pose        lower = pose(Vec3(0, 0, -b)), parallel = pose(Vec3(0, 0, b));
 		const Pose        crossed = pose(Vec3(0, 0, b), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ())));
-		const Mat3        K1      = globalCurvature(e, lower, Vec3::Zero());
 		for (const bool cross : { false, true }) {
-			const Pose&       upper = cross ? crossed : parallel;
-			const PlacedShape body1 { &e, lower.orientation }, body2 { &e, upper.orientation };
-			const HertzRadii  got      = contactHertzRadii(K1, globalCurvature(e, upper, Vec3::Zero()), n, depth, 1e-9, body1, &body2);
-			const HertzRadii  expected = cross ? ellipticalHertz(b / (a * a) + 1 / b, b / (a * a) + 1 / b, depth, 1e300, 1e300)
-			                                   : ellipticalHertz(2 * b / (a * a), 2 / b, depth, 1e300, 1e300);
+			const Pose&      upper    = cross ? crossed : parallel;
+			const HertzRadii got      = contactHertzRadii(surfaceAt(e, lower, Vec3::Zero()), surfaceAt(e, upper, Vec3::Zero()), n, depth, 1e-9);
+			const HertzRadii expected = cross ? ellipticalHertz(b / (a * a) + 1 / b, b / (a * a) + 1 / b, depth, 1e300, 1e300)
+			                                  : ellipticalHertz(2 * b / (a * a), 2 / b, depth, 1e300, 1e300);
 			EXPECT_NEAR(got.forceRadius / expected.forceRadius, 1, 1e-9) << aspect << (cross ? " crossed" : " parallel");
 			EXPECT_NEAR(got.contactRadius / expected.contactRadius, 1, 1e-9) << aspect << (cross ? " crossed" : " parallel");
 		}

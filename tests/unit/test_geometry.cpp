@@ -22,8 +22,8 @@ ShapeParams shape(double a, double b, double c, double s1, double s2) { return {
 // A spread of valid shapes: sphere, ellipsoid, mixed indices, near-box, and millimetre size.
 std::vector<ShapeParams> testShapes()
 {
-	return { shape(1, 1, 1, 2, 2),     shape(2, 1, 0.7, 2, 2), shape(2, 1, 0.7, 3, 5),         shape(1, 1, 1, 10, 10),
-		 shape(0.5, 1.5, 1, 2, 6), shape(1, 2, 0.5, 7, 2), shape(3e-3, 1e-3, 2e-3, 4, 2.5) };
+	return { shape(1, 1, 1, 2, 2),   shape(2, 1, 0.7, 2, 2),          shape(2, 1, 0.7, 3, 5), shape(1, 1, 1, 10, 10), shape(0.5, 1.5, 1, 2, 6),
+		 shape(1, 2, 0.5, 7, 2), shape(3e-3, 1e-3, 2e-3, 4, 2.5), shape(2, 1, 0.7, 4, 4), shape(0.7, 2, 1, 8, 8), shape(1, 0.6, 2, 2.5, 2.5) };
 }
 
 // Barr's formula written out directly (the reference the library is checked against): F + 1, kept apart from F to

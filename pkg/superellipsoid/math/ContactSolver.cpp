@@ -8,7 +8,6 @@
 // depth = (P1 - P2) . normal, because P1 and P2 need not lie on a common normal (see superellipsoidPair).
 #include "ContactSolver.hpp"
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -43,6 +42,18 @@ namespace {
 		return Vec2(mean - half, mean + half);
 	}
 
+	// Unit eigenvectors (columns, in the order of the ascending eigenvalues `eig`) of a symmetric 2x2 matrix: the longer
+	// row of m - eig[1] I is orthogonal to the eigenvector of eig[1] (no row: m is a multiple of I, any basis will do).
+	Mat2 symmetricEigenvectors(const Mat2& m, const Vec2& eig)
+	{
+		const Vec2  r0(m(0, 0) - eig[1], m(0, 1)), r1(m(0, 1), m(1, 1) - eig[1]);
+		const Vec2& r  = r0.squaredNorm() >= r1.squaredNorm() ? r0 : r1;
+		const Vec2  v1 = r.squaredNorm() > 0 ? Vec2(Vec2(-r[1], r[0]).normalized()) : Vec2::UnitX();
+		Mat2        v;
+		v << -v1[1], v1[0], v1[0], v1[1];
+		return v;
+	}
+
 	// W^-1 g for a symmetric W, each eigenvalue of W that is not positive beyond rounding replaced by
 	// max(1e-2 max |eigenvalue|, minFloor). The closed-form determinant of a singular W (both potentials flat along a
 	// tangent, as on the flat faces of blocky shapes) is cancellation noise of either sign, and so is the smaller
@@ -53,13 +64,9 @@ namespace {
 		const double noise = 1e-10 * std::abs(eig[1]);
 		if (eig[0] > noise) // positive definite: Cramer's rule (the common case, kept cheap)
 			return Vec2(W(1, 1) * g[0] - W(0, 1) * g[1], W(0, 0) * g[1] - W(0, 1) * g[0]) / (W(0, 0) * W(1, 1) - W(0, 1) * W(0, 1));
-		// the longer row of W - eig[1] I is orthogonal to the eigenvector of eig[1] (no row: W is a multiple of I)
-		const Vec2   r0(W(0, 0) - eig[1], W(0, 1)), r1(W(0, 1), W(1, 1) - eig[1]);
-		const Vec2&  r  = r0.squaredNorm() >= r1.squaredNorm() ? r0 : r1;
-		const Vec2   v1 = r.squaredNorm() > 0 ? Vec2(Vec2(-r[1], r[0]).normalized()) : Vec2::UnitX();
-		const Vec2   v0(-v1[1], v1[0]);
+		const Mat2   v     = symmetricEigenvectors(W, eig);
 		const double floor = std::max(1e-2 * eig.cwiseAbs().maxCoeff(), minFloor);
-		return v0.dot(g) / floor * v0 + v1.dot(g) / (eig[1] > 0 ? eig[1] : floor) * v1;
+		return v.col(0).dot(g) / floor * v.col(0) + v.col(1).dot(g) / (eig[1] > 0 ? eig[1] : floor) * v.col(1);
 	}
 
 	// Direction of the ray from the centre through x; the centre itself has none, any direction will do there.
@@ -372,12 +379,11 @@ namespace {
 } // namespace
 
 namespace {
-	// Extent of a placed, centrally symmetric shape along the unit axis u, from its centre.
-	double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u)
-	{
-		const Vec3 local = orientation.conjugate() * u;
-		return local.dot(supportPoint(s, local));
-	}
+	// Extent of a centrally symmetric shape along the unit axis u of its local frame, from its centre.
+	double localExtent(const ShapeParams& s, const Vec3& u) { return u.dot(supportPoint(s, u)); }
+
+	// Extent of a placed, centrally symmetric shape along the unit (global) axis u, from its centre.
+	double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u) { return localExtent(s, orientation.conjugate() * u); }
 
 	// Whether the unit axis u separates the two shapes (exact: support functions).
 	bool separatedAlong(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& u, double margin)
@@ -661,52 +667,65 @@ ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& 
 	return contactWithDeepestPoint(s, p, R, p.position + R * best, bestNormal);
 }
 
-namespace {
-	// depth / h^2 along each body axis (h its half-length), in global coordinates: the order of the flat-face bound.
-	Mat3 halfLengthTensor(const PlacedShape& body)
-	{
-		const Mat3 R = body.orientation.toRotationMatrix();
-		return R * body.shape->halfLengths.cwiseAbs2().cwiseInverse().asDiagonal() * R.transpose();
-	}
+ContactSurface surfaceAt(const ShapeParams& s, const Pose& p, const Vec3& globalPoint, bool sphere)
+{
+	ContactSurface b;
+	b.shape      = &s;
+	b.rotation   = p.orientation.toRotationMatrix();
+	b.localPoint = b.rotation.transpose() * (globalPoint - p.position);
+	b.sphere     = sphere;
+	return b;
 }
 
-HertzRadii contactHertzRadii(
-        const Mat3& curvature1, const Mat3& curvature2, const Vec3& normal, double depth, double minRadius, const PlacedShape& body1, const PlacedShape* body2)
+namespace {
+	// A body's curvature (1/m) seen along `directions`, unit tangents of the contact plane in its local frame: its
+	// curvature tensor at the contact point (on its own tangent plane, which may differ slightly from the contact's).
+	Mat2 curvatureAlong(const ContactSurface& b, const Mat32& directions)
+	{
+		if (b.sphere) return Mat2::Identity() / b.shape->halfLengths[0];
+		return directions.transpose() * curvatureTensor(*b.shape, radialProjection(*b.shape, b.localPoint)) * directions;
+	}
+
+}
+
+HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& body2, const Vec3& normal, double depth, double minRadius)
 {
-	const Mat32 T = tangentBasis(normal.normalized());
-	Mat2        K = T.transpose() * (curvature1 + curvature2) * T;
+	const Mat32           T = tangentBasis(normal.normalized());
+	const ContactSurface* bodies[2] { &body1, &body2 };
+	Mat32                 local[2]; // T in each body's frame
+	Mat2                  K        = Mat2::Zero();
+	Mat2                  bounds   = Mat2::Zero(); // sum of depth / h^2 along the particles' axes (h their half-lengths), on T
+	double                smallest = std::numeric_limits<double>::infinity();
+	for (int b = 0; b < 2; ++b) {
+		if (!bodies[b]->shape) continue;
+		const ShapeParams& s = *bodies[b]->shape;
+		local[b]             = bodies[b]->rotation.transpose() * T;
+		K += curvatureAlong(*bodies[b], local[b]);
+		bounds += local[b].transpose() * s.halfLengths.cwiseAbs2().cwiseInverse().asDiagonal() * local[b];
+		smallest = std::min(smallest, s.halfLengths.minCoeff());
+	}
 	K(0, 1) = K(1, 0) = 0.5 * (K(0, 1) + K(1, 0));
 	// Principal directions of K, made definite where K is (nearly) isotropic, e.g. flat, by a bound-sized term along the
-	// bodies' axes: the curvatures along them are K's eigenvalues exactly for isotropic K and to second order in
+	// particles' axes: the curvatures along them are K's eigenvalues exactly for isotropic K and to second order in
 	// depth / (w^2 |k1 - k2|) otherwise.
-	Mat3 bodies = halfLengthTensor(body1);
-	if (body2) bodies += halfLengthTensor(*body2);
-	Eigen::SelfAdjointEigenSolver<Mat2> principal;
-	principal.computeDirect(K + depth * T.transpose() * bodies * T);
-	// A body's extent along any direction is at least its smallest half-length (it holds the inscribed sphere), so the
-	// bound depth / w^2 cannot act where k >= depth / smallest^2: the support extents are only needed on flat parts.
-	double smallest = body1.shape->halfLengths.minCoeff();
-	if (body2) smallest = std::min(smallest, body2->shape->halfLengths.minCoeff());
+	Mat2 definite  = K + depth * bounds;
+	definite(0, 1) = definite(1, 0) = 0.5 * (definite(0, 1) + definite(1, 0));
+	const Mat2 principal            = symmetricEigenvectors(definite, symmetricEigenvalues(definite));
+	// A particle's extent along any direction is at least its smallest half-length (it holds the inscribed sphere), so
+	// the bound depth / w^2 cannot act where k >= depth / smallest^2: the support extents are only needed on flat parts.
 	double k[2], width[2];
 	for (int i = 0; i < 2; ++i) {
-		const Vec2 v = principal.eigenvectors().col(i);
+		const Vec2 v = principal.col(i);
 		k[i]         = std::max(0.0, v.dot(K * v));
 		width[i]     = std::numeric_limits<double>::infinity();
 		if (k[i] * smallest * smallest >= depth) continue;
-		const Vec3 direction = T * v;
-		width[i]             = extentAlong(*body1.shape, body1.orientation, direction);
-		if (body2) width[i] = std::min(width[i], extentAlong(*body2->shape, body2->orientation, direction));
+		for (int b = 0; b < 2; ++b)
+			if (bodies[b]->shape) width[i] = std::min(width[i], localExtent(*bodies[b]->shape, local[b] * v));
 	}
 	HertzRadii r    = ellipticalHertz(k[0], k[1], depth, width[0], width[1]);
 	r.forceRadius   = std::max(r.forceRadius, minRadius);
 	r.contactRadius = std::max(r.contactRadius, minRadius);
 	return r;
-}
-
-Mat3 globalCurvature(const ShapeParams& s, const Pose& p, const Vec3& globalPoint)
-{
-	const Mat3 R = p.orientation.toRotationMatrix();
-	return R * curvatureTensor(s, radialProjection(s, R.transpose() * (globalPoint - p.position))) * R.transpose();
 }
 
 } // namespace sqmath

@@ -83,27 +83,22 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 // particle), and no contact across the gap beyond them. Particle centre inside the box: the least-penetrated face's plane.
 ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& boxCentre, const Quat& boxOrientation, const Vec3& boxHalfExtents);
 
-// A shape placed for the flat-face bound of the Hertz radii (its orientation is what matters).
-struct PlacedShape {
-	const ShapeParams* shape;
-	Quat               orientation;
+// A body at a contact, as the Hertz radii see it.
+struct ContactSurface {
+	const ShapeParams* shape { nullptr };             // nullptr: a flat boundary (zero curvature, does not bound the contact's width)
+	Mat3               rotation { Mat3::Identity() }; // local -> global
+	Vec3               localPoint { 0, 0, 0 };        // the body's contact point, local frame (put on the surface along its ray)
+	bool               sphere { false };              // a sphere of radius halfLengths[0]: curvature 1/radius along every tangent
 };
 
-// Radii of Hertz's elliptical contact (HertzContact.hpp) between two surfaces touching with unit `normal` at overlap
-// `depth`, from their curvature tensors (global, 1/m; a flat surface is Mat3::Zero()): principal relative curvatures
-// in the tangent plane, each bounded below by depth / w^2 with w the half-width of the narrower of `bodies` along that
-// principal direction (support extent; a contact cannot be wider than the bodies, which keeps flat faces finite:
-// pass the particles, not flat boundaries), and both radii at least minRadius (sharp edges of blocky shapes).
-HertzRadii contactHertzRadii(
-        const Mat3&        curvature1,
-        const Mat3&        curvature2,
-        const Vec3&        normal,
-        double             depth,
-        double             minRadius,
-        const PlacedShape& body1,
-        const PlacedShape* body2 = nullptr);
+// The placed shape at the global point `globalPoint` of (or near) its surface.
+ContactSurface surfaceAt(const ShapeParams& s, const Pose& p, const Vec3& globalPoint, bool sphere = false);
 
-// Curvature tensor in global coordinates at a global surface point of a placed shape.
-Mat3 globalCurvature(const ShapeParams& s, const Pose& p, const Vec3& globalPoint);
+// Radii of Hertz's elliptical contact (HertzContact.hpp) between two bodies touching with unit `normal` at overlap
+// `depth`, from their surfaces' curvature tensors at their contact points: principal relative curvatures in the
+// tangent plane, each bounded below by depth / w^2 with w the half-width of the narrower particle along that principal
+// direction (support extent; a contact cannot be wider than the bodies, which keeps flat faces finite), and both radii
+// at least minRadius (sharp edges of blocky shapes).
+HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& body2, const Vec3& normal, double depth, double minRadius);
 
 } // namespace sqmath

@@ -55,9 +55,10 @@ namespace {
 		return r;
 	}
 
-	// x^(1/s) for x in [1, 2]: square and cube roots where s allows it.
+	// x^(1/s) for x in [1, 3]: square and cube roots where s allows it.
 	double rootIndex(double x, double s)
 	{
+		if (s == 2) return std::sqrt(x);
 		if (s == 4) return std::sqrt(std::sqrt(x));
 		if (s == 8) return std::sqrt(std::sqrt(std::sqrt(x)));
 		if (s == 3) return std::cbrt(x);
@@ -139,9 +140,36 @@ namespace {
 
 	Vec3 scaledCoordinates(const ShapeParams& p, const Vec3& x) { return x.cwiseQuotient(p.halfLengths); }
 
+	// G = ||u||_s when s1 = s2 = s, where the nested norm collapses into one: gradient (in u) w_i = sgn(u_i) (|u_i|/G)^(s-1)
+	// and G H = (s-1) (diag(d) - w w^T), d_i = (|u_i|/G)^(s-2), from one root instead of two. Zero for x = 0.
+	GaugeDerivatives equalIndexGaugeDerivatives(const ShapeParams& p, const Vec3& x, bool withHessian)
+	{
+		GaugeDerivatives out;
+		const Vec3       u   = scaledCoordinates(p, x);
+		const double     big = u.cwiseAbs().maxCoeff();
+		if (big == 0) return out;
+		const double s = p.s1;
+		const Vec3   t = u.cwiseAbs() / big; // in [0, 1], the largest exactly 1: no overflow for any magnitude
+		const Vec3   tPow(powIndexMinus2(t[0], s), powIndexMinus2(t[1], s), powIndexMinus2(t[2], s));
+		const double sum = t.cwiseAbs2().dot(tPow); // ||t||_s^s in [1, 3]
+		const double k   = rootIndex(sum, s);       // G = big k; (t_i/k)^(s-2) = t_i^(s-2) k^2 / sum
+		const Vec3   d   = s == 2 ? Vec3::Ones() : Vec3(tPow * (k * k / sum));
+		Vec3         w   = d.cwiseProduct(t) / k;
+		for (int i = 0; i < 3; ++i)
+			w[i] = std::copysign(w[i], u[i]);
+		out.value    = big * k;
+		out.gradient = w.cwiseQuotient(p.halfLengths);
+		if (!withHessian) return out;
+		const Vec3 invHalf    = p.halfLengths.cwiseInverse();
+		const Mat3 GH         = (s - 1) * (Mat3(d.asDiagonal()) - w * w.transpose());
+		out.hessianTimesValue = invHalf.asDiagonal() * GH * invHalf.asDiagonal();
+		return out;
+	}
+
 	// G and its gradient; the Hessian (times G) only when asked, as it is the expensive part. Zero for x = 0.
 	GaugeDerivatives gaugeDerivatives(const ShapeParams& p, const Vec3& x, bool withHessian)
 	{
+		if (p.s1 == p.s2) return equalIndexGaugeDerivatives(p, x, withHessian);
 		GaugeDerivatives out;
 		const Vec3       u     = scaledCoordinates(p, x);
 		const NormParts  inner = pNorm2(u[0], u[1], p.s2);
@@ -334,11 +362,13 @@ Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation) { return sup
 
 Mat3 curvatureTensor(const ShapeParams& p, const Vec3& x)
 {
-	const Potential psi       = scaledPotential(p, x);
-	const double    gradNorm  = psi.gradient.norm();
-	const Vec3      n         = psi.gradient / gradNorm;
-	const Mat3      projector = Mat3::Identity() - n * n.transpose();
-	return projector * psi.hessian * projector / gradNorm;
+	// P H P / |grad psi| with the tangent projector P = I - n n^T, expanded: H - n h^T - h n^T + (n.h) n n^T, h = H n.
+	const Potential psi      = scaledPotential(p, x);
+	const double    gradNorm = psi.gradient.norm();
+	const Vec3      n        = psi.gradient / gradNorm;
+	const Vec3      h        = psi.hessian * n;
+	const Mat3      K        = psi.hessian - n * h.transpose() - h * n.transpose() + n.dot(h) * n * n.transpose();
+	return K / gradNorm;
 }
 
 } // namespace sqmath

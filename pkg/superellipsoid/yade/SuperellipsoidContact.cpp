@@ -4,7 +4,6 @@
 #include <core/Interaction.hpp>
 #include <core/Scene.hpp>
 #include <omp.h>
-#include <optional>
 #include <type_traits>
 
 namespace yade {
@@ -20,7 +19,6 @@ namespace {
 	Real                       boundingRadiusOf(const shared_ptr<Shape>& s) { return static_cast<const Superellipsoid&>(*s).boundingRadius(); }
 
 	sqmath::ShapeParams sphereAsSuperellipsoid(Real radius) { return { sqmath::Vec3(radius, radius, radius), 2, 2 }; }
-	sqmath::Mat3        sphereCurvature(Real radius) { return sqmath::Mat3::Identity() / radius; } // projected onto the plane later
 
 }
 
@@ -113,14 +111,9 @@ void SolverCounters::reset() { std::fill(perThread.begin(), perThread.end(), Per
 sqmath::SolverSettings Ig2_Superellipsoid_Newton::settings() const { return { relativeTolerance, maxIterations }; }
 
 sqmath::HertzRadii Ig2_Superellipsoid_Base::hertzRadiiFor(
-        const sqmath::Mat3&         k1,
-        const sqmath::Mat3&         k2,
-        const sqmath::ContactPoint& contact,
-        Real                        sizeScale,
-        const sqmath::PlacedShape&  body1,
-        const sqmath::PlacedShape*  body2) const
+        const sqmath::ContactSurface& body1, const sqmath::ContactSurface& body2, const sqmath::ContactPoint& contact, Real sizeScale) const
 {
-	return sqmath::contactHertzRadii(k1, k2, contact.normal, contact.depth, minHertzRadiusFactor * sizeScale, body1, body2);
+	return sqmath::contactHertzRadii(body1, body2, contact.normal, contact.depth, minHertzRadiusFactor * sizeScale);
 }
 
 void Ig2_Superellipsoid_Newton::record(const sqmath::ContactPoint& contact, Body::id_t id1, Body::id_t id2)
@@ -179,16 +172,16 @@ namespace {
 	// bodies overlap) and restarts Newton cold next step.
 	template <class Functor>
 	bool solvePair(
-	        Functor&                           functor,
-	        const sqmath::ShapeParams&         p1,
-	        const sqmath::ShapeParams&         p2,
-	        const std::optional<sqmath::Mat3>& sphereCurvature1, // body 1's constant curvature when it is a sphere
-	        Real                               sizeScale,
-	        const State&                       s1,
-	        const State&                       s2,
-	        const Vector3r&                    shift2,
-	        bool                               force,
-	        const shared_ptr<Interaction>&     c)
+	        Functor&                       functor,
+	        const sqmath::ShapeParams&     p1,
+	        const sqmath::ShapeParams&     p2,
+	        bool                           sphere1, // body 1 is a sphere (constant curvature)
+	        Real                           sizeScale,
+	        const State&                   s1,
+	        const State&                   s2,
+	        const Vector3r&                shift2,
+	        bool                           force,
+	        const shared_ptr<Interaction>& c)
 	{
 		const sqmath::Pose pose1 = poseOf(s1), pose2 = poseOf(s2, shift2);
 		const sqmath::Vec3 previousNormal = c->geom ? toMath(static_cast<const SuperellipsoidGeom&>(*c->geom).normal) : sqmath::Vec3::Zero();
@@ -199,9 +192,8 @@ namespace {
 		if (!contact.converged) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
 		sqmath::HertzRadii radii {};
 		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
-			const sqmath::Mat3        k1 = sphereCurvature1 ? *sphereCurvature1 : sqmath::globalCurvature(p1, pose1, contact.point1);
-			const sqmath::PlacedShape body1 { &p1, pose1.orientation }, body2 { &p2, pose2.orientation };
-			radii = functor.hertzRadiiFor(k1, sqmath::globalCurvature(p2, pose2, contact.point2), contact, sizeScale, body1, &body2);
+			radii = functor.hertzRadiiFor(
+			        sqmath::surfaceAt(p1, pose1, contact.point1, sphere1), sqmath::surfaceAt(p2, pose2, contact.point2), contact, sizeScale);
 		}
 		if (!functor.store(contact, s1, s2, shift2, radii, force, c)) {
 			// Not touching yet: keep the warm start, and the normal as the next step's candidate separating axis, on
@@ -227,7 +219,7 @@ bool Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom::go(
 {
 	return functorErrors::guarded("Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom", [&] {
 		const Real sizeScale = std::min(boundingRadiusOf(shape1), boundingRadiusOf(shape2));
-		return solvePair(*this, paramsOf(shape1), paramsOf(shape2), std::nullopt, sizeScale, s1, s2, shift2, force, c);
+		return solvePair(*this, paramsOf(shape1), paramsOf(shape2), false, sizeScale, s1, s2, shift2, force, c);
 	});
 }
 
@@ -243,7 +235,7 @@ bool Ig2_Sphere_Superellipsoid_SuperellipsoidGeom::go(
 	return functorErrors::guarded("Ig2_Sphere_Superellipsoid_SuperellipsoidGeom", [&] {
 		const Real radius    = static_cast<const Sphere&>(*shape1).radius;
 		const Real sizeScale = std::min(radius, boundingRadiusOf(shape2));
-		return solvePair(*this, sphereAsSuperellipsoid(radius), paramsOf(shape2), sphereCurvature(radius), sizeScale, s1, s2, shift2, force, c);
+		return solvePair(*this, sphereAsSuperellipsoid(radius), paramsOf(shape2), true, sizeScale, s1, s2, shift2, force, c);
 	});
 }
 
@@ -278,16 +270,12 @@ bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
 /* Boundaries: analytic, body 1 is flat (zero curvature) */
 
 namespace {
-	// A particle as the boundary functors see it: its shape in the math library's terms, its bounding radius, and its
-	// curvature at a surface point (constant for a sphere).
+	// A particle as the boundary functors see it: its shape in the math library's terms, its bounding radius, and
+	// whether it is a sphere (constant curvature).
 	struct Particle {
 		sqmath::ShapeParams params;
 		Real                boundingRadius;
 		bool                isSphere;
-		sqmath::Mat3        curvatureAt(const sqmath::Pose& pose, const sqmath::Vec3& point) const
-		{
-			return isSphere ? sphereCurvature(boundingRadius) : sqmath::globalCurvature(params, pose, point);
-		}
 	};
 	Particle particleOf(const Superellipsoid& s) { return { s.params(), s.boundingRadius(), false }; }
 	Particle particleOf(const Sphere& s) { return { sphereAsSuperellipsoid(s.radius), s.radius, true }; }
@@ -306,11 +294,10 @@ namespace {
 	{
 		if (!contact.overlapping && !c->isReal() && !force) return false;
 		const sqmath::HertzRadii radii = functor.hertzRadiiFor(
-		        sqmath::Mat3::Zero(),
-		        particle.curvatureAt(pose, contact.point2),
+		        sqmath::ContactSurface {},
+		        sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere),
 		        contact,
-		        particle.boundingRadius,
-		        { &particle.params, pose.orientation });
+		        particle.boundingRadius);
 		return functor.store(contact, s1, s2, shift2, radii, force, c);
 	}
 

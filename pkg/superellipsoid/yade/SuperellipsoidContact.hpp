@@ -86,13 +86,8 @@ private:
 // Hertz radius bounds and contact storage of the SuperellipsoidGeom functors.
 class Ig2_Superellipsoid_Base : public IGeomFunctor {
 public:
-	sqmath::HertzRadii hertzRadiiFor(
-	        const sqmath::Mat3&         curvature1,
-	        const sqmath::Mat3&         curvature2,
-	        const sqmath::ContactPoint& contact,
-	        Real                        sizeScale,
-	        const sqmath::PlacedShape&  body1,
-	        const sqmath::PlacedShape*  body2 = nullptr) const;
+	sqmath::HertzRadii
+	hertzRadiiFor(const sqmath::ContactSurface& body1, const sqmath::ContactSurface& body2, const sqmath::ContactPoint& contact, Real sizeScale) const;
 	// Stores a solved contact in the interaction; returns what IGeomFunctor::go must return.
 	bool
 	store(const sqmath::ContactPoint&    contact,
