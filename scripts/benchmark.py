@@ -40,7 +40,7 @@ and bytes per real contact and per interaction (potential pairs too) added by th
 (a scene built after another may reuse freed memory: run one model and size per process for exact figures); the
 process's peak resident memory. Targets: se per simulated second <= ms5; se >= 3x cheaper than ms17 (per simulated
 second); se per step <= 4x spheres; se cost per particle-step at each larger size within 1.25x of the smallest; -j2
->= 1.6x faster than -j1 for se (``--compare-threads``).
+>= 1.85x faster than -j1 for se (``--compare-threads``).
 """
 import argparse
 import datetime
@@ -412,7 +412,7 @@ def compareThreads(options):
 			print("| %s | %s | %.3f | %.3f | %.2f |" % (size, model, r1['msPerStep'], r2['msPerStep'], speedup))
 	for s in summary:
 		if s['model'] == 'se':
-			print("- N=%s: se -j2 >= 1.6x faster than -j1: %.2f: %s" % (s['size'], s['speedup'], 'PASS' if s['speedup'] >= 1.6 else 'MISS'))
+			print("- N=%s: se -j2 >= 1.85x faster than -j1: %.2f: %s" % (s['size'], s['speedup'], 'PASS' if s['speedup'] >= 1.85 else 'MISS'))
 	path = os.path.join(options.out, 'benchmark-%s-threads.json' % datetime.date.today().isoformat())
 	with open(path, 'w') as handle:
 		json.dump({'date': datetime.datetime.now().isoformat(timespec='seconds'), 'machine': machine(), 'summary': summary}, handle, indent=1)

@@ -33,11 +33,14 @@ BAD_INPUT = {
 
 
 def _seriesCheck(path, initialMass):
-	"""Discharged mass never decreases and discharged + retained never exceeds the initial mass (hopper.csv)."""
+	"""Discharged mass never decreases and discharged + retained never exceeds the initial mass (hopper.csv). "Never
+	decreases" is beyond rounding: when a particle is removed below the orifice its mass moves from the sum over the
+	particles below the plane to the removed total, which may round the same mass differently by an ulp."""
 	with open(path) as handle:
 		rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(handle)]
 	check(len(rows) > 10, "hopper.csv has only %d rows" % len(rows))
-	decreasing = [r['t'] for previous, r in zip(rows, rows[1:]) if r['discharged'] < previous['discharged']]
+	rounding = 1e-12 * initialMass
+	decreasing = [r['t'] for previous, r in zip(rows, rows[1:]) if r['discharged'] < previous['discharged'] - rounding]
 	check(not decreasing, "the discharged mass decreases at t = %s s" % decreasing[:5])
 	worst = max(abs(r['discharged'] + r['retained'] - initialMass) for r in rows) / initialMass
 	check(worst < 1e-9, "discharged + retained departs from the initial mass by %.3g (relative) in hopper.csv" % worst)

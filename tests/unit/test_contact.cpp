@@ -980,7 +980,7 @@ TEST(Hertz, FlatFacesAreBoundedByTheBodysWidth)
 	const Quat           turn(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
 	const Vec3           down = -Vec3::UnitZ();
 	const ContactSurface face = surfaceAt(block, pose(Vec3::Zero(), turn), Vec3(0, 0, -0.1));
-	EXPECT_LT(curvatureTensor(block, face.localPoint).norm(), 1e-9);
+	EXPECT_LT(curvatureAlong(block, face.localPoint, Mat32::Identity()).norm(), 1e-9);
 	for (double depth : { 1e-5, 1e-4 }) {
 		const HertzRadii r = contactHertzRadii(ContactSurface {}, face, down, depth, 1e-6);
 		// curvatures depth/0.3^2 and depth/0.2^2 along the face's axes, whatever the turn about the normal

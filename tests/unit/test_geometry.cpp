@@ -361,6 +361,7 @@ TEST(SupportPoint, OnSurfaceNormalAlongDirectionAndMaximal)
 			for (const Vec3& y : surface)
 				best = std::max(best, d.dot(y));
 			EXPECT_GE(d.dot(s), best - 1e-12 * p.halfLengths.maxCoeff()) << d.transpose();
+			EXPECT_NEAR(supportValue(p, 5.0 * d), 5.0 * d.dot(s), 1e-13 * d.norm() * p.halfLengths.maxCoeff()) << d.transpose();
 		}
 	}
 }
@@ -499,27 +500,41 @@ TEST(BoundingRadius, NeverBelowSamplesAndTightAgainstZoomedSearch)
 
 // ------------------------------------------------------------------ curvature
 
+// Two orthonormal tangents at the surface point x.
+Mat32 tangentsAt(const ShapeParams& p, const Vec3& x)
+{
+	const Vec3 n = outwardNormal(p, x), t1 = n.unitOrthogonal();
+	Mat32      t;
+	t << t1, n.cross(t1);
+	return t;
+}
+
 TEST(Curvature, SpherePrincipalCurvaturesAreInverseRadius)
 {
-	const double                        r = 0.25;
-	const ShapeParams                   p = shape(r, r, r, 2, 2);
-	const Vec3                          x = r * Vec3(1, -2, 2).normalized();
-	Eigen::SelfAdjointEigenSolver<Mat3> eig(curvatureTensor(p, x));
-	EXPECT_NEAR(eig.eigenvalues()[0], 0, 1e-12);
-	EXPECT_NEAR(eig.eigenvalues()[1], 1 / r, 1e-12);
-	EXPECT_NEAR(eig.eigenvalues()[2], 1 / r, 1e-12);
-	EXPECT_NEAR(std::abs(eig.eigenvectors().col(0).dot(x.normalized())), 1, 1e-12);
+	const double      r = 0.25;
+	const ShapeParams p = shape(r, r, r, 2, 2);
+	const Vec3        x = r * Vec3(1, -2, 2).normalized();
+	const Mat2        K = curvatureAlong(p, x, tangentsAt(p, x));
+	EXPECT_LT((K - Mat2::Identity() / r).norm(), 1e-12);
+	// directions off the tangent plane are projected on it: the normal itself sees no curvature
+	Mat32 offPlane;
+	offPlane << x.normalized(), tangentsAt(p, x).col(0);
+	EXPECT_NEAR(curvatureAlong(p, x, offPlane)(0, 0), 0, 1e-12);
+	EXPECT_NEAR(curvatureAlong(p, x, offPlane)(1, 1), 1 / r, 1e-12);
 }
 
 TEST(Curvature, EllipsoidAtAxisPolesClosedForm)
 {
 	const double      a = 2, b = 1, c = 0.7;
-	const ShapeParams p   = shape(a, b, c, 2, 2);
-	const Mat3        atA = curvatureTensor(p, Vec3(a, 0, 0));
-	EXPECT_NEAR(atA(1, 1), a / (b * b), 1e-12);
-	EXPECT_NEAR(atA(2, 2), a / (c * c), 1e-12);
-	EXPECT_NEAR(atA.row(0).norm(), 0, 1e-12);
-	const Mat3 atC = curvatureTensor(p, Vec3(0, 0, -c));
+	const ShapeParams p = shape(a, b, c, 2, 2);
+	Mat32             yz, xy;
+	yz << 0, 0, 1, 0, 0, 1;
+	xy << 1, 0, 0, 1, 0, 0;
+	const Mat2 atA = curvatureAlong(p, Vec3(a, 0, 0), yz);
+	EXPECT_NEAR(atA(0, 0), a / (b * b), 1e-12);
+	EXPECT_NEAR(atA(1, 1), a / (c * c), 1e-12);
+	EXPECT_NEAR(atA(0, 1), 0, 1e-12);
+	const Mat2 atC = curvatureAlong(p, Vec3(0, 0, -c), xy);
 	EXPECT_NEAR(atC(0, 0), c / (a * a), 1e-12);
 	EXPECT_NEAR(atC(1, 1), c / (b * b), 1e-12);
 }
@@ -529,12 +544,14 @@ TEST(Curvature, AtTheZAxisPoleFromAxisSections)
 	// The sections y = 0 and x = 0 through the pole (0, 0, c) are the curves |x/a|^s1 + |z/c|^s1 = 1 (resp. y, b):
 	// curvature c/a^2 (resp. c/b^2) for s1 = 2, whatever s2; flat for s1 > 2.
 	const double a = 0.8, b = 1.3, c = 0.6;
+	Mat32        xy;
+	xy << 1, 0, 0, 1, 0, 0;
 	for (double s2 : { 2.0, 3.0, 6.0 }) {
-		const Mat3 K = curvatureTensor(shape(a, b, c, 2, s2), Vec3(0, 0, c));
+		const Mat2 K = curvatureAlong(shape(a, b, c, 2, s2), Vec3(0, 0, c), xy);
 		EXPECT_NEAR(K(0, 0), c / (a * a), 1e-12) << "s2=" << s2;
 		EXPECT_NEAR(K(1, 1), c / (b * b), 1e-12) << "s2=" << s2;
 		EXPECT_NEAR(K(0, 1), 0, 1e-12);
-		EXPECT_LT(curvatureTensor(shape(a, b, c, 3, s2), Vec3(0, 0, -c)).norm(), 1e-12);
+		EXPECT_LT(curvatureAlong(shape(a, b, c, 3, s2), Vec3(0, 0, -c), xy).norm(), 1e-12);
 	}
 }
 
@@ -553,23 +570,22 @@ double sectionCurvature(const ShapeParams& p, const Vec3& x, const Vec3& n, cons
 	return -(offset(h) - 2 * offset(0) + offset(-h)) / (h * h);
 }
 
-TEST(Curvature, NormalCurvaturesMatchNormalSectionsAndNormalIsNullVector)
+TEST(Curvature, NormalCurvaturesMatchNormalSections)
 {
 	for (const ShapeParams& p : testShapes()) {
 		const double scale = p.halfLengths.minCoeff();
 		for (const Vec3& x : randomSurfacePoints(p, 20, 11)) {
 			if (x.cwiseQuotient(p.halfLengths).cwiseAbs().minCoeff() < 0.05) continue;
-			const Mat3 K = curvatureTensor(p, x);
-			const Vec3 n = outwardNormal(p, x);
-			EXPECT_LT((K * n).norm(), 1e-10 * K.norm());
-			EXPECT_LT((K - K.transpose()).norm(), 1e-12 * K.norm());
-			const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-			for (const Vec3& t : { t1, t2, Vec3((t1 + t2).normalized()) }) {
-				const double kappa = sectionCurvature(p, x, n, t, 1e-3 * scale);
-				EXPECT_NEAR(t.dot(K * t), kappa, 2e-3 * K.norm()) << "s1=" << p.s1 << " s2=" << p.s2 << " x=" << x.transpose();
+			const Mat32 tangents = tangentsAt(p, x);
+			const Mat2  K        = curvatureAlong(p, x, tangents);
+			const Vec3  n        = outwardNormal(p, x);
+			EXPECT_LT(std::abs(K(0, 1) - K(1, 0)), 1e-12 * K.norm());
+			for (const Vec2& along : { Vec2(1, 0), Vec2(0, 1), Vec2(Vec2(1, 1).normalized()) }) {
+				const double kappa = sectionCurvature(p, x, n, tangents * along, 1e-3 * scale);
+				EXPECT_NEAR(along.dot(K * along), kappa, 2e-3 * K.norm()) << "s1=" << p.s1 << " s2=" << p.s2 << " x=" << x.transpose();
 			}
-			Eigen::SelfAdjointEigenSolver<Mat3> eig(K);
-			EXPECT_GE(eig.eigenvalues()[1], -1e-10 * K.norm()); // convex: non-negative principal curvatures
+			Eigen::SelfAdjointEigenSolver<Mat2> eig(K);
+			EXPECT_GE(eig.eigenvalues()[0], -1e-10 * K.norm()); // convex: non-negative principal curvatures
 		}
 	}
 }

@@ -17,9 +17,6 @@
 namespace sqmath {
 namespace {
 
-	using Mat2  = Eigen::Matrix2d;
-	using Mat32 = Eigen::Matrix<double, 3, 2>;
-
 	// Orthonormal basis of the plane perpendicular to the unit vector n (Duff et al. 2017, "Building an orthonormal
 	// basis, revisited"). Callers only use basis-independent quantities, so its discontinuity at n.z = 0 is harmless.
 	Mat32 tangentBasis(const Vec3& n)
@@ -379,11 +376,8 @@ namespace {
 } // namespace
 
 namespace {
-	// Extent of a centrally symmetric shape along the unit axis u of its local frame, from its centre.
-	double localExtent(const ShapeParams& s, const Vec3& u) { return u.dot(supportPoint(s, u)); }
-
 	// Extent of a placed, centrally symmetric shape along the unit (global) axis u, from its centre.
-	double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u) { return localExtent(s, orientation.conjugate() * u); }
+	double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u) { return supportValue(s, orientation.conjugate() * u); }
 
 	// Whether the unit axis u separates the two shapes (exact: support functions).
 	bool separatedAlong(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& u, double margin)
@@ -604,7 +598,7 @@ namespace {
 		double     faceOffset = half[2];
 		for (int k = 0; k < 3; ++k) {
 			const Vec3   axis  = B.col(k);
-			const double reach = (R * supportPoint(s, R.transpose() * axis)).dot(axis);
+			const double reach = supportValue(s, R.transpose() * axis);
 			for (const double sign : { 1.0, -1.0 }) {
 				const double penetration = half[k] + reach - sign * offset[k];
 				if (penetration < least) {
@@ -680,10 +674,10 @@ ContactSurface surfaceAt(const ShapeParams& s, const Pose& p, const Vec3& global
 namespace {
 	// A body's curvature (1/m) seen along `directions`, unit tangents of the contact plane in its local frame: its
 	// curvature tensor at the contact point (on its own tangent plane, which may differ slightly from the contact's).
-	Mat2 curvatureAlong(const ContactSurface& b, const Mat32& directions)
+	Mat2 surfaceCurvature(const ContactSurface& b, const Mat32& directions)
 	{
 		if (b.sphere) return Mat2::Identity() / b.shape->halfLengths[0];
-		return directions.transpose() * curvatureTensor(*b.shape, radialProjection(*b.shape, b.localPoint)) * directions;
+		return curvatureAlong(*b.shape, radialProjection(*b.shape, b.localPoint), directions);
 	}
 
 }
@@ -700,7 +694,7 @@ HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& 
 		if (!bodies[b]->shape) continue;
 		const ShapeParams& s = *bodies[b]->shape;
 		local[b]             = bodies[b]->rotation.transpose() * T;
-		K += curvatureAlong(*bodies[b], local[b]);
+		K += surfaceCurvature(*bodies[b], local[b]);
 		bounds += local[b].transpose() * s.halfLengths.cwiseAbs2().cwiseInverse().asDiagonal() * local[b];
 		smallest = std::min(smallest, s.halfLengths.minCoeff());
 	}
@@ -720,7 +714,7 @@ HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& 
 		width[i]     = std::numeric_limits<double>::infinity();
 		if (k[i] * smallest * smallest >= depth) continue;
 		for (int b = 0; b < 2; ++b)
-			if (bodies[b]->shape) width[i] = std::min(width[i], localExtent(*bodies[b]->shape, local[b] * v));
+			if (bodies[b]->shape) width[i] = std::min(width[i], supportValue(*bodies[b]->shape, local[b] * v));
 	}
 	HertzRadii r    = ellipticalHertz(k[0], k[1], depth, width[0], width[1]);
 	r.forceRadius   = std::max(r.forceRadius, minRadius);

@@ -225,7 +225,11 @@ std::string validationError(const Vec3& halfLengths, double s1, double s2)
 	return message;
 }
 
-double gauge(const ShapeParams& p, const Vec3& x) { return gaugeDerivatives(p, x, false).value; }
+double gauge(const ShapeParams& p, const Vec3& x)
+{
+	if (isEllipsoid(p)) return scaledCoordinates(p, x).norm(); // the common case, without the derivatives' ratios
+	return gaugeDerivatives(p, x, false).value;
+}
 
 double insideOutside(const ShapeParams& p, const Vec3& x) { return std::pow(gauge(p, x), p.s1) - 1; }
 
@@ -345,14 +349,19 @@ double boundingRadius(const ShapeParams& p)
 	return std::sqrt(best) * (1 + 1e-9);
 }
 
+double supportValue(const ShapeParams& p, const Vec3& dir)
+{
+	if (isEllipsoid(p)) return dir.cwiseProduct(p.halfLengths).norm(); // the support point's dot product, closed form
+	return dir.dot(supportPoint(p, dir));
+}
+
 Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& directions)
 {
 	// In local coordinates the direction d is R^T d, and h(d) = (R^T d) . s(R^T d).
 	const Mat3 localDirections = directions * orientation.normalized().toRotationMatrix();
 	Vec3       values;
 	for (int k = 0; k < 3; ++k) {
-		const Vec3 localDir = localDirections.row(k).transpose();
-		values[k]           = localDir.dot(supportPoint(p, localDir));
+		values[k] = supportValue(p, localDirections.row(k).transpose());
 	}
 	return values;
 }
@@ -360,15 +369,14 @@ Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& di
 // Central symmetry: the half-extent along global axis k is the support value h(e_k).
 Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation) { return supportValues(p, orientation, Mat3::Identity()); }
 
-Mat3 curvatureTensor(const ShapeParams& p, const Vec3& x)
+Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions)
 {
-	// P H P / |grad psi| with the tangent projector P = I - n n^T, expanded: H - n h^T - h n^T + (n.h) n n^T, h = H n.
+	// K = P H P / |grad psi| with the tangent projector P = I - n n^T: D^T K D = (P D)^T H (P D) / |grad psi|.
 	const Potential psi      = scaledPotential(p, x);
 	const double    gradNorm = psi.gradient.norm();
 	const Vec3      n        = psi.gradient / gradNorm;
-	const Vec3      h        = psi.hessian * n;
-	const Mat3      K        = psi.hessian - n * h.transpose() - h * n.transpose() + n.dot(h) * n * n.transpose();
-	return K / gradNorm;
+	const Mat32     tangent  = directions - n * (n.transpose() * directions);
+	return tangent.transpose() * psi.hessian * tangent * (1 / gradNorm);
 }
 
 } // namespace sqmath

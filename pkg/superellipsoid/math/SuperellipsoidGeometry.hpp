@@ -7,10 +7,12 @@
 
 namespace sqmath {
 
-using Vec2 = Eigen::Vector2d;
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
-using Quat = Eigen::Quaterniond;
+using Vec2  = Eigen::Vector2d;
+using Vec3  = Eigen::Vector3d;
+using Mat2  = Eigen::Matrix2d;
+using Mat3  = Eigen::Matrix3d;
+using Mat32 = Eigen::Matrix<double, 3, 2>;
+using Quat  = Eigen::Quaterniond;
 
 // Supported shape indices: 2 (ellipsoid) to 10 (near-box). Below 1 the shape is non-convex;
 // in [1, 2) the surface has edges where the curvature is unbounded, which the Newton contact solver cannot handle.
@@ -58,13 +60,17 @@ double boundingRadius(const ShapeParams& p);
 // Half-extents along the global axes of the shape rotated by `orientation` (local -> global): exact, from the support function.
 Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation);
 
+// Support value h(dir) = max of dir . x over the shape (local frame, dir of any length): the extent along a unit dir.
+double supportValue(const ShapeParams& p, const Vec3& dir);
+
 // Support values h(d_k) = max of d_k . x over the shape rotated by `orientation`, for the rows d_k of `directions` (global,
 // any length). The rows of a sheared periodic cell's inverse shear give the half-extents in the cell's own frame.
 Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& directions);
 
-// Curvature tensor (shape operator, 1/m) of the surface at a surface point x, as a symmetric 3x3 matrix acting on the
-// tangent plane (zero along the normal), in local coordinates. Its two non-zero eigenvalues are the principal curvatures.
-Mat3 curvatureTensor(const ShapeParams& p, const Vec3& x);
+// Curvature (shape operator, 1/m) of the surface at a surface point x seen along the two local unit `directions`:
+// D^T K D with K the curvature tensor, symmetric, acting on the tangent plane at x (the directions are projected on it).
+// For orthonormal tangent directions at x its eigenvalues are the principal curvatures; t^T K t the normal curvature.
+Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions);
 
 // Surface point at parametric angles (eta in [-pi/2, pi/2], omega in [-pi, pi]), for meshing/export.
 Vec3 surfacePoint(const ShapeParams& p, double eta, double omega);
