@@ -679,7 +679,6 @@ namespace {
 		if (b.sphere) return Mat2::Identity() / b.shape->halfLengths[0];
 		return curvatureAlong(*b.shape, radialProjection(*b.shape, b.localPoint), directions);
 	}
-
 }
 
 HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& body2, const Vec3& normal, double depth, double minRadius)
