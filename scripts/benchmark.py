@@ -53,14 +53,11 @@ import sys
 import time
 
 from yade import O, utils
-from yade.minieigenHP import Quaternion, Vector3
-from yade.wrapper import FrictMat
 
 from superellipsoid import criticalTimeStep, engines, multisphere, superellipsoid
 from superellipsoid import scenario
-from superellipsoid.benchmarking import machine, median
+from superellipsoid.benchmarking import GRAVITY, addWalls, machine, material, median, settledBed
 
-GRAVITY = 9.81
 MODELS = ('se', 'ms3', 'ms5', 'ms9', 'ms17', 'sph')
 
 
@@ -113,67 +110,6 @@ def parse():
 def baseModel(name):
 	"""The particle model of a run's name (se, ms5, sph; runs at several verlet distances are named model@value)."""
 	return name.split('@')[0]
-
-
-def material():
-	return O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=math.atan(0.5)))
-
-
-def addWalls(mat, width):
-	return O.bodies.append(
-	        [
-	                utils.wall((0, 0, 0), axis=2, sense=1, material=mat),
-	                utils.wall((0, 0, 0), axis=0, sense=1, material=mat),
-	                utils.wall((width[0], 0, 0), axis=0, sense=-1, material=mat),
-	                utils.wall((0, 0, 0), axis=1, sense=1, material=mat),
-	                utils.wall((0, width[1], 0), axis=1, sense=-1, material=mat),
-	        ]
-	)
-
-
-def lattice(count, cell):
-	"""Cell indices of `count` sites filling a box layer by layer, footprint ~ 2 x height, and the footprint [m]."""
-	volume = count * cell[0] * cell[1] * cell[2]
-	side = (2.0 * volume)**(1.0 / 3.0)
-	nx, ny = max(1, int(round(side / cell[0]))), max(1, int(round(side / cell[1])))
-	sites = [(n % nx, (n // nx) % ny, n // (nx * ny)) for n in range(count)]
-	return sites, (nx * cell[0], ny * cell[1])
-
-
-def tiltedOrientation(rng, maxTilt):
-	"""Long axis (local x) near global x: a random spin about x, then a tilt up to maxTilt about a random axis."""
-	spin = Quaternion(Vector3(1, 0, 0), rng.uniform(0, 2 * math.pi))
-	phi = rng.uniform(0, 2 * math.pi)
-	tilt = Quaternion(Vector3(0, math.cos(phi), math.sin(phi)), maxTilt * math.sqrt(rng.uniform(0, 1)))
-	return tilt * spin
-
-
-def settleBed(kind, count, options, half):
-	"""Settle a bed in the current scene; return (poses [(centre, orientation)], footprint)."""
-	rng = scenario.seedGenerators(options.seed)
-	mat = material()
-	if kind == 'sph':
-		radius = options.diameter / 2
-		cell = (2 * radius * 1.25,) * 3
-	else:
-		cell = (2 * half[0] * 1.03, 2 * half[1] * 1.12, 2 * half[2] * 1.12)
-	sites, width = lattice(count, cell)
-	addWalls(mat, width)
-	ids = []
-	for i, j, k in sites:
-		centre = Vector3((i + 0.5) * cell[0], (j + 0.5) * cell[1], (k + 0.5) * cell[2])
-		if kind == 'sph':
-			centre += Vector3(rng.uniform(-0.1, 0.1) * cell[0], rng.uniform(-0.1, 0.1) * cell[1], 0)
-			ids.append(O.bodies.append(utils.sphere(centre, radius, material=mat)))
-		else:
-			ids.append(O.bodies.append(superellipsoid(centre, half, (2, 2), tiltedOrientation(rng, math.radians(15)), mat)))
-	O.engines = engines(gravity=(0, 0, -GRAVITY), damping=0.5, restitution=0.5)
-	O.dt = criticalTimeStep()
-	start = time.time()
-	O.run(int(math.ceil(options.settle_time / O.dt)), True)
-	print("    %s bed of %d settled: %d steps, %.1f s wall" % (kind, count, O.iter, time.time() - start), flush=True)
-	poses = [(Vector3(O.bodies[i].state.pos), Quaternion(O.bodies[i].state.ori)) for i in ids]
-	return poses, width
 
 
 def residentBytes():
@@ -249,7 +185,7 @@ def runSize(count, options, scenes):
 	for kind in sorted({'sph' if baseModel(m) == 'sph' else 'ell' for m in options.modelList}):
 		O.switchToScene(scenes['bed'])
 		O.resetThisScene()
-		beds[kind] = settleBed(kind, count, options, half)
+		beds[kind] = settledBed(kind, count, half, options.diameter / 2, options.seed, options.settle_time)
 	models = {}
 	for model in options.modelList:
 		if model not in scenes:

@@ -22,7 +22,8 @@ def engines(
         normalStiffness=0.0,
         relativeTolerance=None,
         maxIterations=None,
-        verletDist=-0.1
+        verletDist=-0.1,
+        hertzRadiiTolerance=None
 ):
 	"""The full engine list for super-ellipsoids, spheres and multi-sphere clumps against walls, facets and boxes.
 
@@ -36,6 +37,9 @@ def engines(
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-]; None:
 	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).
 	:param int maxIterations: Newton iteration cap; None: the functors' default (30).
+	:param float hertzRadiiTolerance: how far (relative to the smallest half-length) a contact may move on both surfaces
+	    before its Hertz radii are recomputed; 0 recomputes them every step; None: the functors' default
+	    (:yref:`Ig2_Superellipsoid_Newton.hertzRadiiTolerance`, 1e-4).
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step. The default, 0.1 of the smallest size (YADE's own is 0.5), keeps fewer
 	    potential pairs for the interaction loop to visit each step (a third fewer for aspect-2 ellipsoids, three
@@ -62,7 +66,11 @@ def engines(
 		raise ValueError("normalStiffness must be finite and >= 0 [N/m], got %r" % (normalStiffness,))
 	if linear and not float(normalStiffness) > 0:
 		raise ValueError("linear=True needs normalStiffness > 0 [N/m], got %r" % (normalStiffness,))
-	ig2Settings = {name: value for name, value in (('relativeTolerance', relativeTolerance), ('maxIterations', maxIterations)) if value is not None}
+	ig2Settings = {
+	        name: value
+	        for name, value in (('relativeTolerance', relativeTolerance), ('maxIterations', maxIterations), ('hertzRadiiTolerance', hertzRadiiTolerance))
+	        if value is not None
+	}
 	return [
 	        ForceResetter(),
 	        SuperellipsoidCollider(

@@ -1,7 +1,8 @@
 # -*- coding: utf-8
 # Every tool script in scripts/ runs on a tiny size and writes what it promises, so that a clean-up that breaks one
 # fails the tests (the scenario scripts packing.py, drum.py and hopper.py run in checkScenario*): the benchmarks
-# (benchmark.py: JSON with the models' figures; bench_contacts.py: JSON with per-contact costs), compare.py on two
+# (benchmark.py: JSON with the models' figures; bench_contacts.py: JSON with per-contact costs; bench_liggghts.py
+# without LIGGGHTS: JSON with the plugin's figures and the LIGGGHTS deck of the same bed), compare.py on two
 # packing results (table and CSV), multisphere_table.py (the shape-error table), study.py (a smoke study through
 # yade-batch: every job writes result.json, compare.py --study tabulates them, a rerun finds nothing left to do).
 # Each runs in its own process. (jamming.py runs in checkScenarioJamming, bench_mpi.py in tests/mpi/checkMpiDomains.)
@@ -28,6 +29,7 @@ def _scriptsCheck():
 	        'benchmark.py':
 	                ['--sizes', '60', '--models', 'se,ms3,sph', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '1'],
 	        'bench_contacts.py': ['--particles', '40', '--indices', '2', '--steps', '5', '--repeats', '1', '--fresh-repeats', '1'],
+	        'bench_liggghts.py': ['--particles', '30', '--settle-time', '0.01', '--pre-steps', '5', '--steps', '20', '--repeats', '1'],
 	}
 	for script, arguments in tiny.items():
 		name = os.path.splitext(script)[0]
@@ -38,6 +40,9 @@ def _scriptsCheck():
 			figures = json.load(handle)
 		print("checkScriptsRun: %s wrote %s (%d top-level entries)" % (script, os.path.basename(written[0]), len(figures)))
 		check(len(figures) > 0, "%s wrote an empty JSON" % script)
+	with open(os.path.join(folder, 'bench_liggghts', 'in.bed')) as handle:
+		deck = handle.read()
+	check(deck.count('create_atoms 2 single') == 30 and deck.count('quat_direct') == 30, "bench_liggghts.py: the deck lacks its 30 particles")
 
 	packing = ['--particles', '30', '--max-time', '0.3', '--width', '4']
 	runScenarioJobs(

@@ -1018,3 +1018,36 @@ TEST(Hertz, EllipsoidPairsOfAspectOneToFiveMatchTheEllipticalSolution)
 		}
 	}
 }
+
+// Ig2_Superellipsoid_Newton.hertzRadiiTolerance keeps a contact's radii while its points move by up to tol * c (c the
+// smallest half-length) on each surface: over the whole surface of prolate and oblate ellipsoids of aspect up to 5, and
+// of s = 4 bodies, such a move changes the normal force (sqrt of the force radius) against a flat by at most
+// ratePerTolerance * tol, the figure the attribute's docstring states. The flat-face bound is a separate matter: radii
+// that depend on the overlap are flagged and never kept.
+TEST(Hertz, RadiiChangeLittleWithinTheReuseTolerance)
+{
+	const double tol = 1e-4, depth = 1e-6, ratePerTolerance = 5;
+	double       worst = 0;
+	for (const ShapeParams& body : { shape(2, 1, 1, 2, 2), shape(5, 1, 1, 2, 2), shape(1, 5, 5, 2, 2), shape(3, 2, 1, 2, 2), shape(2, 1, 1, 4, 4) }) {
+		const double c = body.halfLengths.minCoeff();
+		for (int i = 1; i < 40; ++i)
+			for (int j = 0; j < 40; ++j) {
+				const Vec3 x = surfacePoint(body, M_PI * (i / 40.0 - 0.5), 2 * M_PI * j / 40.0);
+				const Vec3 n = outwardNormal(body, x);
+				const Vec3 t = n.unitOrthogonal(), u = n.cross(t);
+				auto       radius = [&](const Vec3& at) {
+                                        const ContactSurface s = surfaceAt(body, pose(Vec3::Zero()), at);
+                                        return contactHertzRadii(ContactSurface {}, s, outwardNormal(body, s.localPoint), depth, 0);
+				};
+				const HertzRadii here = radius(x);
+				if (here.dependsOnDepth) continue;
+				for (const Vec3& along : { t, u, (t + u).normalized() }) {
+					const double moved = std::sqrt(radius(x + tol * c * along).forceRadius / here.forceRadius);
+					worst              = std::max(worst, std::abs(moved - 1));
+				}
+			}
+	}
+	EXPECT_LT(worst, ratePerTolerance * tol);
+	EXPECT_GT(worst, 0.1 * tol); // the bound is not loose by orders of magnitude
+	std::printf("largest relative change of the normal force over a move of %g c: %.3g (%.2f x tol)\n", tol, worst, worst / tol);
+}

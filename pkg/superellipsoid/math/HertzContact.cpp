@@ -117,12 +117,14 @@ namespace {
 HertzRadii ellipticalHertz(double k1, double k2, double depth, double width1, double width2)
 {
 	if (!(depth > 0)) depth = 0;
-	k1 = boundedCurvature(k1, depth, width1);
-	k2 = boundedCurvature(k2, depth, width2);
+	const double raw1 = k1, raw2 = k2;
+	k1                        = boundedCurvature(k1, depth, width1);
+	k2                        = boundedCurvature(k2, depth, width2);
+	const bool dependsOnDepth = !(k1 == raw1 && k2 == raw2); // also after a clamp of degenerate input (conservative)
 	if (k1 > k2) std::swap(k1, k2);
 	k1 = std::max(k1, k2 * (1 / maxRatio));
 	// No curvature scale (both zero; or so small that 1/k1 would overflow): no contact size, no force.
-	if (!(k1 >= DBL_MIN)) return { 0, 0, 1 };
+	if (!(k1 >= DBL_MIN)) return { 0, 0, 1, dependsOnDepth };
 
 	const double scaled  = std::log(k2 / k1) * (1 / segmentWidth);
 	const int    segment = std::min(int(scaled), segments - 1);
@@ -136,7 +138,7 @@ HertzRadii ellipticalHertz(double k1, double k2, double depth, double width1, do
 		value[o] = v;
 	}
 	const double inverseK1 = 1 / k1;
-	return { value[forceOut] * inverseK1, value[contactOut] * inverseK1, std::min(value[axisOut], 1.0) };
+	return { value[forceOut] * inverseK1, value[contactOut] * inverseK1, std::min(value[axisOut], 1.0), dependsOnDepth };
 }
 
 } // namespace sqmath

@@ -44,9 +44,10 @@
 namespace sqmath {
 
 struct HertzRadii {
-	double forceRadius;   // [m]: F = 4/3 E* sqrt(forceRadius) depth^1.5
-	double contactRadius; // [m]: contact semi-axes a b = contactRadius depth
-	double axisRatio;     // b/a of the contact ellipse, in (0, 1]; the major axis a lies along the smaller curvature
+	double forceRadius;              // [m]: F = 4/3 E* sqrt(forceRadius) depth^1.5
+	double contactRadius;            // [m]: contact semi-axes a b = contactRadius depth
+	double axisRatio;                // b/a of the contact ellipse, in (0, 1]; the major axis a lies along the smaller curvature
+	bool   dependsOnDepth { false }; // the flat-face bound raised a curvature: the radii change with depth
 };
 
 // k1, k2: principal relative curvatures [1/m], in any order; width1, width2: half-widths [m] bounding the contact

@@ -79,6 +79,8 @@ void SolverCounters::record(int iterations, bool converged)
 	if (!converged) ++t.failed;
 }
 
+void SolverCounters::recordRadiiReused() { ++perThread[omp_get_thread_num() % perThread.size()].radiiReused; }
+
 long SolverCounters::failures() const
 {
 	long n = 0;
@@ -89,11 +91,12 @@ long SolverCounters::failures() const
 
 boost::python::dict SolverCounters::toDict() const
 {
-	long solved = 0, iterations = 0;
+	long solved = 0, iterations = 0, radiiReused = 0;
 	int  maxIterations = 0;
 	for (const auto& t : perThread) {
 		solved += t.solved;
 		iterations += t.iterations;
+		radiiReused += t.radiiReused;
 		maxIterations = std::max(maxIterations, t.maxIterations);
 	}
 	boost::python::dict d;
@@ -101,6 +104,7 @@ boost::python::dict SolverCounters::toDict() const
 	d["meanIterations"] = solved ? Real(iterations) / solved : 0.0;
 	d["maxIterations"]  = maxIterations;
 	d["failures"]       = failures();
+	d["radiiReused"]    = radiiReused;
 	return d;
 }
 
@@ -167,6 +171,21 @@ namespace {
 		g.warmLocal2 = toYade(w.local2);
 	}
 
+	// Whether the contact still sits, on both surfaces, within `reach` of where its Hertz radii were computed.
+	bool radiiStillValid(const SuperellipsoidGeom& g, const sqmath::PairWarmStart& warm, Real reach)
+	{
+		const Real reach2 = reach * reach;
+		return g.radiiReusable && (toMath(g.radiiLocal1) - warm.local1).squaredNorm() <= reach2
+		        && (toMath(g.radiiLocal2) - warm.local2).squaredNorm() <= reach2;
+	}
+
+	void rememberRadii(SuperellipsoidGeom& g, const sqmath::PairWarmStart& warm, bool reusable)
+	{
+		g.radiiReusable = reusable && warm.valid;
+		g.radiiLocal1   = toYade(warm.local1);
+		g.radiiLocal2   = toYade(warm.local2);
+	}
+
 	// Deepest-point solve of two placed super-ellipsoids with the interaction's warm start; a failed solve (or a centre
 	// inside the other body) falls back to the smallest separating-axis overlap for this step (never a gap when the
 	// bodies overlap) and restarts Newton cold next step.
@@ -189,11 +208,25 @@ namespace {
 		sqmath::PairWarmStart warm    = warmStartOf(c->geom);
 		sqmath::ContactPoint  contact = sqmath::superellipsoidPair(p1, pose1, p2, pose2, warm, functor.settings(), previousNormal);
 		functor.record(contact, c->getId1(), c->getId2());
-		if (!contact.converged) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
+		const bool solved = contact.converged;
+		if (!solved) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
 		sqmath::HertzRadii radii {};
+		bool               reused = false;
 		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
-			radii = functor.hertzRadiiFor(
-			        sqmath::surfaceAt(p1, pose1, contact.point1, sphere1), sqmath::surfaceAt(p2, pose2, contact.point2), contact, sizeScale);
+			const Real reach = functor.hertzRadiiTolerance * std::min(p1.halfLengths.minCoeff(), p2.halfLengths.minCoeff());
+			reused           = reach > 0 && solved && c->isReal() && c->geom
+			        && radiiStillValid(static_cast<const SuperellipsoidGeom&>(*c->geom), warm, reach);
+			if (reused) {
+				const auto& g = static_cast<const SuperellipsoidGeom&>(*c->geom);
+				radii         = { g.hertzRadius, g.contactRadius, 1 };
+				functor.counters.recordRadiiReused();
+			} else {
+				radii = functor.hertzRadiiFor(
+				        sqmath::surfaceAt(p1, pose1, contact.point1, sphere1),
+				        sqmath::surfaceAt(p2, pose2, contact.point2),
+				        contact,
+				        sizeScale);
+			}
 		}
 		if (!functor.store(contact, s1, s2, shift2, radii, force, c)) {
 			// Not touching yet: keep the warm start, and the normal as the next step's candidate separating axis, on
@@ -204,6 +237,7 @@ namespace {
 			return false;
 		}
 		saveWarmStart(c->geom, warm);
+		if (!reused) rememberRadii(static_cast<SuperellipsoidGeom&>(*c->geom), warm, solved && contact.depth > 0 && !radii.dependsOnDepth);
 		return true;
 	}
 }

@@ -57,7 +57,10 @@ public:
 		((int, iterations, 0, , "Newton iterations spent on this contact in the last step (0 for analytic boundaries)."))
 		((bool, warmValid, false, , "Whether the warm-start points below hold a previous solution."))
 		((Vector3r, warmLocal1, Vector3r::Zero(), , "Warm start: body 1's deepest point in its local frame [m]."))
-		((Vector3r, warmLocal2, Vector3r::Zero(), , "Warm start: body 2's deepest point in its local frame [m].")),
+		((Vector3r, warmLocal2, Vector3r::Zero(), , "Warm start: body 2's deepest point in its local frame [m]."))
+		((bool, radiiReusable, false, , "Whether hertzRadius and contactRadius may be reused while the deepest points stay near radiiLocal1, radiiLocal2 (see :yref:`Ig2_Superellipsoid_Newton.hertzRadiiTolerance`); false for radii that depend on the overlap (flat faces) and after a fallback solve."))
+		((Vector3r, radiiLocal1, Vector3r::Zero(), , "Body 1's deepest point, local frame, when the Hertz radii were last computed [m]."))
+		((Vector3r, radiiLocal2, Vector3r::Zero(), , "Body 2's deepest point, local frame, when the Hertz radii were last computed [m].")),
 		createIndex(); normal = Vector3r::UnitZ(); contactPoint = Vector3r::Zero(); refR1 = refR2 = 0;,
 		/*py*/
 	);
@@ -71,13 +74,14 @@ class SolverCounters {
 public:
 	SolverCounters();
 	void                record(int iterations, bool converged);
+	void                recordRadiiReused();
 	boost::python::dict toDict() const;
 	void                reset();
 	long                failures() const;
 
 private:
 	struct alignas(64) PerThread {
-		long solved { 0 }, failed { 0 }, iterations { 0 };
+		long solved { 0 }, failed { 0 }, iterations { 0 }, radiiReused { 0 };
 		int  maxIterations { 0 };
 	};
 	std::vector<PerThread> perThread;
@@ -132,9 +136,10 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Superellipsoid_Newton, Ig2_Superellipsoid_Base,
 		"Base of the functors that find deepest points by the Newton solver (deepest-point method of You & Zhao 2018).",
 		((Real, relativeTolerance, 1e-6, , "Newton stops when its step is below relativeTolerance * min(a, b, c) of the smaller body [-]."))
-		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve.")),
+		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve."))
+		((Real, hertzRadiiTolerance, 1e-4, , "An existing contact keeps its Hertz radii while both deepest points stay within hertzRadiiTolerance * min(a, b, c) of the smaller body, in their bodies' frames, of where the radii were last computed [-]: the radii depend only on where the contact sits on each surface (not on the bodies' poses, nor on the overlap except on flat faces, which are always recomputed), so a settled bed skips most of their cost. The radii then lag by at most that displacement, a relative force error of about hertzRadiiTolerance times the relative change of curvature along the surface over min(a, b, c) (below 1e-4 for ellipsoids up to aspect 5 at the default). 0 (or negative): recomputed every step.")),
 		/*ctor*/,
-		.def("stats", &Ig2_Superellipsoid_Newton::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures.")
+		.def("stats", &Ig2_Superellipsoid_Newton::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures, and radiiReused (contact steps that kept their Hertz radii, see hertzRadiiTolerance).")
 		.def("resetStats", &Ig2_Superellipsoid_Newton::resetStats, "Zero the Newton statistics.")
 	);
 	// clang-format on
