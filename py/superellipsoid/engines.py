@@ -39,7 +39,7 @@ def engines(
 	:param int maxIterations: Newton iteration cap; None: the functors' default (30).
 	:param float hertzRadiiTolerance: how far (relative to the smallest half-length) a contact may move on both surfaces
 	    before its Hertz radii are recomputed; 0 recomputes them every step; None: the functors' default
-	    (:yref:`Ig2_Superellipsoid_Newton.hertzRadiiTolerance`, 1e-4).
+	    (:yref:`Ig2_Superellipsoid_Base.hertzRadiiTolerance`, 1e-4).
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step. The default, 0.1 of the smallest size (YADE's own is 0.5), keeps fewer
 	    potential pairs for the interaction loop to visit each step (a third fewer for aspect-2 ellipsoids, three
@@ -66,11 +66,11 @@ def engines(
 		raise ValueError("normalStiffness must be finite and >= 0 [N/m], got %r" % (normalStiffness,))
 	if linear and not float(normalStiffness) > 0:
 		raise ValueError("linear=True needs normalStiffness > 0 [N/m], got %r" % (normalStiffness,))
-	ig2Settings = {
-	        name: value
-	        for name, value in (('relativeTolerance', relativeTolerance), ('maxIterations', maxIterations), ('hertzRadiiTolerance', hertzRadiiTolerance))
-	        if value is not None
-	}
+	radiiSettings = {} if hertzRadiiTolerance is None else {'hertzRadiiTolerance': hertzRadiiTolerance}
+	ig2Settings = dict(
+	        radiiSettings,
+	        **{name: value for name, value in (('relativeTolerance', relativeTolerance), ('maxIterations', maxIterations)) if value is not None}
+	)
 	return [
 	        ForceResetter(),
 	        SuperellipsoidCollider(
@@ -83,13 +83,13 @@ def engines(
 	                [
 	                        Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom(label='superellipsoidIg2', **ig2Settings),
 	                        Ig2_Sphere_Superellipsoid_SuperellipsoidGeom(**ig2Settings),
-	                        Ig2_Wall_Superellipsoid_SuperellipsoidGeom(),
-	                        Ig2_Facet_Superellipsoid_SuperellipsoidGeom(),
-	                        Ig2_Box_Superellipsoid_SuperellipsoidGeom(),
+	                        Ig2_Wall_Superellipsoid_SuperellipsoidGeom(**radiiSettings),
+	                        Ig2_Facet_Superellipsoid_SuperellipsoidGeom(**radiiSettings),
+	                        Ig2_Box_Superellipsoid_SuperellipsoidGeom(**radiiSettings),
 	                        Ig2_Sphere_Sphere_SuperellipsoidGeom(),
-	                        Ig2_Wall_Sphere_SuperellipsoidGeom(),
-	                        Ig2_Facet_Sphere_SuperellipsoidGeom(),
-	                        Ig2_Box_Sphere_SuperellipsoidGeom(),
+	                        Ig2_Wall_Sphere_SuperellipsoidGeom(**radiiSettings),
+	                        Ig2_Facet_Sphere_SuperellipsoidGeom(**radiiSettings),
+	                        Ig2_Box_Sphere_SuperellipsoidGeom(**radiiSettings),
 	                ], [physics], [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
 	                label='superellipsoidLoop'
 	        ),

@@ -150,6 +150,27 @@ bool Ig2_Superellipsoid_Base::store(
 /* Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom */
 
 namespace {
+	// Ig2_Superellipsoid_Base::hertzRadiiTolerance: the geometry of an existing contact whose Hertz radii still hold, its
+	// points `local1`, `local2` (bodies' frames) being within `reach` [m] of where they were computed; else nullptr.
+	const SuperellipsoidGeom* keptRadii(const shared_ptr<Interaction>& c, const sqmath::Vec3& local1, const sqmath::Vec3& local2, Real reach)
+	{
+		if (!(reach > 0) || !c->isReal() || !c->geom) return nullptr;
+		const auto& g      = static_cast<const SuperellipsoidGeom&>(*c->geom);
+		const Real  reach2 = reach * reach;
+		const bool  holds  = g.radiiReusable && (toMath(g.radiiLocal1) - local1).squaredNorm() <= reach2
+		        && (toMath(g.radiiLocal2) - local2).squaredNorm() <= reach2;
+		return holds ? &g : nullptr;
+	}
+
+	// After a contact computed its radii at the points `local1`, `local2`: whether and where they may be kept.
+	void rememberRadii(const shared_ptr<IGeom>& geom, const sqmath::Vec3& local1, const sqmath::Vec3& local2, bool reusable)
+	{
+		auto& g         = static_cast<SuperellipsoidGeom&>(*geom);
+		g.radiiReusable = reusable;
+		g.radiiLocal1   = toYade(local1);
+		g.radiiLocal2   = toYade(local2);
+	}
+
 	// Carries the Newton warm start between the solver and the (serialised) geometry.
 	sqmath::PairWarmStart warmStartOf(const shared_ptr<IGeom>& geom)
 	{
@@ -169,21 +190,6 @@ namespace {
 		g.warmValid  = w.valid;
 		g.warmLocal1 = toYade(w.local1);
 		g.warmLocal2 = toYade(w.local2);
-	}
-
-	// Whether the contact still sits, on both surfaces, within `reach` of where its Hertz radii were computed.
-	bool radiiStillValid(const SuperellipsoidGeom& g, const sqmath::PairWarmStart& warm, Real reach)
-	{
-		const Real reach2 = reach * reach;
-		return g.radiiReusable && (toMath(g.radiiLocal1) - warm.local1).squaredNorm() <= reach2
-		        && (toMath(g.radiiLocal2) - warm.local2).squaredNorm() <= reach2;
-	}
-
-	void rememberRadii(SuperellipsoidGeom& g, const sqmath::PairWarmStart& warm, bool reusable)
-	{
-		g.radiiReusable = reusable && warm.valid;
-		g.radiiLocal1   = toYade(warm.local1);
-		g.radiiLocal2   = toYade(warm.local2);
 	}
 
 	// Deepest-point solve of two placed super-ellipsoids with the interaction's warm start; a failed solve (or a centre
@@ -210,15 +216,13 @@ namespace {
 		functor.record(contact, c->getId1(), c->getId2());
 		const bool solved = contact.converged;
 		if (!solved) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
-		sqmath::HertzRadii radii {};
-		bool               reused = false;
+		sqmath::HertzRadii        radii {};
+		const SuperellipsoidGeom* kept = nullptr;
 		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
 			const Real reach = functor.hertzRadiiTolerance * std::min(p1.halfLengths.minCoeff(), p2.halfLengths.minCoeff());
-			reused           = reach > 0 && solved && c->isReal() && c->geom
-			        && radiiStillValid(static_cast<const SuperellipsoidGeom&>(*c->geom), warm, reach);
-			if (reused) {
-				const auto& g = static_cast<const SuperellipsoidGeom&>(*c->geom);
-				radii         = { g.hertzRadius, g.contactRadius, 1 };
+			if (solved) kept = keptRadii(c, warm.local1, warm.local2, reach);
+			if (kept) {
+				radii = { kept->hertzRadius, kept->contactRadius, 1 };
 				functor.counters.recordRadiiReused();
 			} else {
 				radii = functor.hertzRadiiFor(
@@ -237,7 +241,7 @@ namespace {
 			return false;
 		}
 		saveWarmStart(c->geom, warm);
-		if (!reused) rememberRadii(static_cast<SuperellipsoidGeom&>(*c->geom), warm, solved && contact.depth > 0 && !radii.dependsOnDepth);
+		if (!kept) rememberRadii(c->geom, warm.local1, warm.local2, warm.valid && contact.depth > 0 && !radii.dependsOnDepth);
 		return true;
 	}
 }
@@ -327,12 +331,19 @@ namespace {
 	        const shared_ptr<Interaction>& c)
 	{
 		if (!contact.overlapping && !c->isReal() && !force) return false;
-		const sqmath::HertzRadii radii = functor.hertzRadiiFor(
-		        sqmath::ContactSurface {},
-		        sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere),
-		        contact,
-		        particle.boundingRadius);
-		return functor.store(contact, s1, s2, shift2, radii, force, c);
+		// The boundary is flat: the radii depend on the particle's point only.
+		const sqmath::Vec3        local = pose.orientation.conjugate() * (contact.point2 - pose.position);
+		const SuperellipsoidGeom* kept
+		        = keptRadii(c, sqmath::Vec3::Zero(), local, functor.hertzRadiiTolerance * particle.params.halfLengths.minCoeff());
+		const sqmath::HertzRadii radii = kept ? sqmath::HertzRadii { kept->hertzRadius, kept->contactRadius, 1 }
+		                                      : functor.hertzRadiiFor(
+		                                              sqmath::ContactSurface {},
+		                                              sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere),
+		                                              contact,
+		                                              particle.boundingRadius);
+		if (!functor.store(contact, s1, s2, shift2, radii, force, c)) return false;
+		if (!kept) rememberRadii(c->geom, sqmath::Vec3::Zero(), local, contact.depth > 0 && !radii.dependsOnDepth);
+		return true;
 	}
 
 	// Contacts of a boundary (body 1, state s1) with a particle at `pose` (body 2); `coplanarEdges`: the facet's edges

@@ -58,9 +58,9 @@ public:
 		((bool, warmValid, false, , "Whether the warm-start points below hold a previous solution."))
 		((Vector3r, warmLocal1, Vector3r::Zero(), , "Warm start: body 1's deepest point in its local frame [m]."))
 		((Vector3r, warmLocal2, Vector3r::Zero(), , "Warm start: body 2's deepest point in its local frame [m]."))
-		((bool, radiiReusable, false, , "Whether hertzRadius and contactRadius may be reused while the deepest points stay near radiiLocal1, radiiLocal2 (see :yref:`Ig2_Superellipsoid_Newton.hertzRadiiTolerance`); false for radii that depend on the overlap (flat faces) and after a fallback solve."))
-		((Vector3r, radiiLocal1, Vector3r::Zero(), , "Body 1's deepest point, local frame, when the Hertz radii were last computed [m]."))
-		((Vector3r, radiiLocal2, Vector3r::Zero(), , "Body 2's deepest point, local frame, when the Hertz radii were last computed [m].")),
+		((bool, radiiReusable, false, , "Whether hertzRadius and contactRadius may be kept while the contact's points stay near radiiLocal1, radiiLocal2 (see :yref:`Ig2_Superellipsoid_Base.hertzRadiiTolerance`); false for radii that depend on the overlap (flat faces) and after a fallback solve."))
+		((Vector3r, radiiLocal1, Vector3r::Zero(), , "Body 1's contact point, local frame, when the Hertz radii were last computed (zero for a wall, facet or box) [m]."))
+		((Vector3r, radiiLocal2, Vector3r::Zero(), , "Body 2's contact point, local frame, when the Hertz radii were last computed [m].")),
 		createIndex(); normal = Vector3r::UnitZ(); contactPoint = Vector3r::Zero(); refR1 = refR2 = 0;,
 		/*py*/
 	);
@@ -115,6 +115,7 @@ public:
 		"minHertzRadiusFactor times the smaller particle's bounding radius (sharp edges). An error met inside the "
 		"interaction loop is reported by :yref:`ContactBookkeeper` as a RuntimeError from ``O.step()``/``O.run()``.",
 		((Real, minHertzRadiusFactor, 0.01, , "Lower bound of the Hertz radii, relative to the smaller particle's bounding radius [-]."))
+		((Real, hertzRadiiTolerance, 1e-4, , "An existing contact keeps its Hertz radii while its points stay within hertzRadiiTolerance * min(a, b, c) of the smaller particle, on each body and in its frame, of where the radii were last computed [-]: the radii depend only on where the contact sits on each surface (not on the bodies' poses, nor on the overlap except on flat faces, which are always recomputed), so a settled bed skips most of their cost. The radii then lag by at most that move: the normal force changes by at most 5 * hertzRadiiTolerance relative over a move of that size anywhere on ellipsoids up to aspect 5 and on s = 4 bodies (worst near the poles of the most elongated; unit test Hertz.RadiiChangeLittleWithinTheReuseTolerance). Against walls, facets and boxes only the particle's point counts (the boundary is flat); sphere pairs ignore it (constant radius). 0 (or negative, or NaN): recomputed every step."))
 	);
 	// clang-format on
 };
@@ -136,10 +137,9 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Superellipsoid_Newton, Ig2_Superellipsoid_Base,
 		"Base of the functors that find deepest points by the Newton solver (deepest-point method of You & Zhao 2018).",
 		((Real, relativeTolerance, 1e-6, , "Newton stops when its step is below relativeTolerance * min(a, b, c) of the smaller body [-]."))
-		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve."))
-		((Real, hertzRadiiTolerance, 1e-4, , "An existing contact keeps its Hertz radii while both deepest points stay within hertzRadiiTolerance * min(a, b, c) of the smaller body, in their bodies' frames, of where the radii were last computed [-]: the radii depend only on where the contact sits on each surface (not on the bodies' poses, nor on the overlap except on flat faces, which are always recomputed), so a settled bed skips most of their cost. The radii then lag by at most that displacement: the normal force changes by at most 5 * hertzRadiiTolerance relative over a move of that size anywhere on ellipsoids up to aspect 5 and on s = 4 bodies (worst near the poles of the most elongated; unit test Hertz.RadiiChangeLittleWithinTheReuseTolerance). 0 (or negative, or NaN): recomputed every step.")),
+		((int, maxIterations, 30, , "Iteration cap of each deepest-point Newton solve.")),
 		/*ctor*/,
-		.def("stats", &Ig2_Superellipsoid_Newton::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures, and radiiReused (contact steps that kept their Hertz radii, see hertzRadiiTolerance).")
+		.def("stats", &Ig2_Superellipsoid_Newton::stats, "Newton statistics since the last reset: dict with contactsSolved, meanIterations, maxIterations, failures, and radiiReused (contact steps that kept their Hertz radii, see :yref:`hertzRadiiTolerance<Ig2_Superellipsoid_Base.hertzRadiiTolerance>`).")
 		.def("resetStats", &Ig2_Superellipsoid_Newton::resetStats, "Zero the Newton statistics.")
 	);
 	// clang-format on
