@@ -17,19 +17,22 @@ under gravity -z in a box of five walls (``superellipsoid.benchmarking.settledBe
 ``--settle-time`` simulated seconds). From these poses, at rest, both codes run the same bed with no numerical damping
 at the plugin's ``criticalTimeStep()``:
 
-- the plugin: ``superellipsoid.engines`` (Hertz-Mindlin, Hertz radii from the surfaces' curvatures), verlet distance
-  0.1 of the smallest half-length;
+- the plugin: ``superellipsoid.engines`` (Hertz-Mindlin, Hertz radii from the surfaces' curvatures, kept while a contact
+  stays put: ``hertzRadiiTolerance``), verlet distance 0.1 of the smallest half-length; ``--radii-tolerances 0`` adds
+  a run that recomputes the radii every step (``plugin@0``), in the same alternation;
 - LIGGGHTS: ``atom_style superquadric``, ``pair_style gran model hertz tangential history surface superquadric``, the
   walls as ``wall/gran`` primitive planes with the same model, ``fix nve/superquadric``, the same material and time
   step, neighbour skin ``--skin`` (default: the plugin's verlet distance). Its Hertz radius is chosen by
   ``--peer-radii``: ``volume`` (its default, volume-equivalent radii) and/or ``gaussian`` / ``mean`` (curvature radii at
   the contact point, with ``curvatureLimitFactor`` ``--curvature-limit``), each a separate peer.
 
-Timing: each code runs ``--pre-steps`` untimed steps, then ``--steps`` timed ones; the plugin by time.perf_counter
-around O.step() (one yade scene, windows continuing the same run), LIGGGHTS by its own "Loop time" of the timed
-``run`` (one LIGGGHTS process per window, from the same poses). Windows are alternated (plugin, peer 1, peer 2, plugin,
-...) and medians reported. Contacts: the plugin's real particle-particle interactions, LIGGGHTS's pair/gran/local rows
-with a non-zero force, both at the end of a window.
+Timing: each window starts both codes from the settled poses at rest: ``--pre-steps`` untimed steps, then ``--steps``
+timed ones; the plugin by time.perf_counter around O.step() (the bed rebuilt in a fresh scene for each window),
+LIGGGHTS by its own "Loop time" of the timed ``run`` (one LIGGGHTS process per window). Windows are alternated
+(plugin, peer 1, peer 2, plugin, ...) and medians reported; the target's ratio is the median over windows of the
+plugin's ms per step over that of the peer window that follows it (paired, so that the machine's drift between windows
+cancels). Contacts at the start and the end of the timed steps: the plugin's real particle-particle interactions,
+LIGGGHTS's pair/gran/local rows with a non-zero force.
 
 Output: a markdown table, ``<out>/liggghts-<date>.json`` (figures, machine, command) and the deck
 ``<out>/in.bed`` with its poses. Target (issue on scale): plugin cost per step <= 0.75x the best peer's.
@@ -62,11 +65,14 @@ def parse():
 	parser.add_argument('--settle-time', type=float, default=0.1, help="simulated settling time [s]; default %(default)s")
 	parser.add_argument('--pre-steps', type=int, default=200, help="untimed steps before each window; default %(default)s")
 	parser.add_argument('--steps', type=int, default=2000, help="timed steps per window; default %(default)s")
-	parser.add_argument('--repeats', type=int, default=3)
+	parser.add_argument('--repeats', type=int, default=5)
 	parser.add_argument('--seed', type=int, default=1)
 	parser.add_argument('--skin', type=float, default=-0.1, help="LIGGGHTS neighbour skin [m]; negative: relative to the smallest half-length")
 	parser.add_argument('--peer-radii', default='volume,gaussian', help="LIGGGHTS Hertz radii among %s; default %%(default)s" % ', '.join(PEER_RADII))
 	parser.add_argument('--curvature-limit', type=float, default=0.01, help="LIGGGHTS curvatureLimitFactor of curvature radii; default %(default)s")
+	parser.add_argument(
+	        '--radii-tolerances', default='', help="extra plugin runs at these hertzRadiiTolerance values (comma separated, e.g. 0), named plugin@value"
+	)
 	parser.add_argument('--out', default='out')
 	options = parser.parse_args(sys.argv[1:])
 	try:
@@ -76,6 +82,10 @@ def parse():
 	if len(options.halfLengths) != 3 or not all(math.isfinite(h) and h > 0 for h in options.halfLengths):
 		parser.error("--half takes three finite positive half-lengths, got %r" % options.half)
 	options.peers = [p for p in options.peer_radii.split(',') if p]
+	try:
+		options.radiiTolerances = [float(t) for t in options.radii_tolerances.split(',') if t]
+	except ValueError:
+		parser.error("--radii-tolerances takes numbers, got %r" % options.radii_tolerances)
 	for p in options.peers:
 		if p not in PEER_RADII:
 			parser.error("unknown --peer-radii %r (choose from %s)" % (p, ', '.join(PEER_RADII)))
@@ -97,21 +107,22 @@ def particleContacts(particleIds):
 	return sum(1 for I in O.interactions if I.isReal and I.id1 in particleIds and I.id2 in particleIds)
 
 
-def pluginBed(poses, width, half):
-	"""The settled poses at rest in a fresh scene, damping 0; returns the particles' ids."""
+def pluginBed(poses, width, half, radiiTolerance=None):
+	"""The settled poses at rest in a fresh scene, damping 0 (hertzRadiiTolerance: None, the default); returns the
+	particles' ids."""
 	O.resetThisScene()
 	mat = material()
 	addWalls(mat, width)
 	ids = {O.bodies.append(superellipsoid(centre, half, (2, 2), ori, mat)) for centre, ori in sorted(poses, key=lambda p: p[0][0])}
-	O.engines = engines(gravity=(0, 0, -GRAVITY), damping=0.0, restitution=0.5)
+	O.engines = engines(gravity=(0, 0, -GRAVITY), damping=0.0, restitution=0.5, hertzRadiiTolerance=radiiTolerance)
 	O.dt = criticalTimeStep()
 	return ids
 
 
-def pluginWindow(poses, width, half, options):
+def pluginWindow(poses, width, half, options, radiiTolerance=None):
 	"""The bed rebuilt from the settled poses, --pre-steps untimed, then --steps timed: ms per step and particle
 	contacts at the start and the end of the timed steps."""
-	ids = pluginBed(poses, width, half)
+	ids = pluginBed(poses, width, half, radiiTolerance)
 	for _ in range(options.pre_steps):
 		O.step()
 	before = particleContacts(ids)
@@ -203,9 +214,12 @@ def main():
 	if options.peers:
 		shutil.copyfile(os.path.join(folders[options.peers[0]], 'in.bed'), os.path.join(options.out, 'in.bed'))
 	runs = {'plugin': []}
+	runs.update({'plugin@%g' % t: [] for t in options.radiiTolerances})
 	runs.update({'liggghts-' + r: [] for r in options.peers} if options.liggghts else {})
 	for rep in range(options.repeats):
 		runs['plugin'].append(pluginWindow(poses, width, half, options))
+		for t in options.radiiTolerances:
+			runs['plugin@%g' % t].append(pluginWindow(poses, width, half, options, t))
 		if options.liggghts:
 			for radii in options.peers:
 				runs['liggghts-' + radii].append(peerWindow(folders[radii], options.liggghts))
@@ -220,9 +234,12 @@ def main():
 	                'particleContactsStartEnd': windows[-1]['contacts']
 	        } for name, windows in runs.items()
 	}
-	peers = [name for name in rows if name != 'plugin']
+	peers = [name for name in rows if name.startswith('liggghts')]
 	for row in rows.values():
 		row['ratioToPlugin'] = row['msPerStep'] / rows['plugin']['msPerStep']
+	for name in peers:  # each window's peer against the plugin window just before it: the machine's drift cancels
+		rows[name]['pairedRatiosPluginToPeer'] = [p['msPerStep'] / q['msPerStep'] for p, q in zip(runs['plugin'], runs[name])]
+		rows[name]['pairedRatioPluginToPeer'] = median(rows[name]['pairedRatiosPluginToPeer'])
 	result = {
 	        'benchmark': 'settled bed of ellipsoids, plugin against LIGGGHTS superquadrics',
 	        'date': datetime.date.today().isoformat(),
@@ -235,8 +252,13 @@ def main():
 	}
 	if peers:
 		best = min(peers, key=lambda p: rows[p]['msPerStep'])
-		ratio = rows['plugin']['msPerStep'] / rows[best]['msPerStep']
-		result['target'] = {'target': 'plugin / best peer (%s) per step <= %g' % (best, TARGET_RATIO), 'value': ratio, 'pass': ratio <= TARGET_RATIO}
+		ratio = rows[best]['pairedRatioPluginToPeer']
+		result['target'] = {
+		        'target': 'plugin / best peer (%s) per step, median of paired windows, <= %g' % (best, TARGET_RATIO),
+		        'value': ratio,
+		        'medians': rows['plugin']['msPerStep'] / rows[best]['msPerStep'],
+		        'pass': ratio <= TARGET_RATIO
+		}
 	path = os.path.join(options.out, 'liggghts-%s.json' % result['date'])
 	with open(path, 'w') as handle:
 		json.dump(result, handle, indent=1)
@@ -252,7 +274,7 @@ def main():
 		)
 	if 'target' in result:
 		t = result['target']
-		print("\n- %s: %.2f %s" % (t['target'], t['value'], 'PASS' if t['pass'] else 'MISS'))
+		print("\n- %s: %.2f %s (ratio of the medians %.2f)" % (t['target'], t['value'], 'PASS' if t['pass'] else 'MISS', t['medians']))
 	else:
 		print("\n(no --liggghts: the plugin alone; the deck is %s)" % os.path.join(options.out, 'in.bed'))
 	print("wrote %s" % path)

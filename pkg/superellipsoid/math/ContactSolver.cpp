@@ -379,6 +379,10 @@ namespace {
 	// Extent of a placed, centrally symmetric shape along the unit (global) axis u, from its centre.
 	double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u) { return supportValue(s, orientation.conjugate() * u); }
 
+	// Radius of a sphere about the centre enclosing the shape enlarged to the box of half-extents e: e's largest
+	// component for an ellipsoid (whose enlarged box holds it with margin to spare), else the box's corner.
+	double enclosingRadius(const ShapeParams& s, const Vec3& e) { return s.s1 == 2 && s.s2 == 2 ? e.maxCoeff() : e.norm(); }
+
 	// Whether the unit axis u separates the two shapes (exact: support functions).
 	bool separatedAlong(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& u, double margin)
 	{
@@ -388,11 +392,11 @@ namespace {
 
 bool mayOverlap(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, double margin, const Vec3& hintAxis)
 {
-	// The shape lies in its box (|x_i| <= halfLength_i for s >= 2): test spheres through the box corners, the exact
-	// extents along the centre line and the hint, then the 15 separating axes of the two oriented boxes.
+	// The shape lies in its box (|x_i| <= halfLength_i for s >= 2): test enclosing spheres, the exact extents along the
+	// centre line and the hint, then the 15 separating axes of the two oriented boxes.
 	const Vec3 e1 = s1.halfLengths.array() + margin, e2 = s2.halfLengths.array() + margin;
 	const Vec3 d = p2.position - p1.position;
-	if (d.norm() > e1.norm() + e2.norm()) return false;
+	if (d.norm() > enclosingRadius(s1, e1) + enclosingRadius(s2, e2)) return false;
 	if (d.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, d.normalized(), margin)) return false;
 	if (hintAxis.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, hintAxis.normalized(), margin)) return false;
 	const Mat3 R1 = p1.orientation.toRotationMatrix();
