@@ -24,6 +24,18 @@ namespace {
 
 /* SuperellipsoidGeom */
 
+namespace {
+	// Rotation by `angle` about the unit `axis`. A step's twist is tiny: below 1e-3 rad the series of cos and sin of the
+	// half angle, to the x^4 and x^5 terms, is exact to rounding (next terms < 1e-20), without a call to sincos.
+	Quaternionr twistAbout(const Vector3r& axis, Real angle)
+	{
+		const Real x = 0.5 * angle, x2 = x * x;
+		if (std::abs(angle) >= 1e-3) return Quaternionr(AngleAxisr(angle, axis));
+		const Real c = 1 - x2 / 2 * (1 - x2 / 12), s = x * (1 - x2 / 6 * (1 - x2 / 20));
+		return Quaternionr(c, s * axis.x(), s * axis.y(), s * axis.z());
+	}
+}
+
 Vector3r SuperellipsoidGeom::rotateTangential(const Vector3r& v) const
 {
 	const Vector3r rotated = tangentRotation * v;
@@ -40,22 +52,22 @@ void SuperellipsoidGeom::update(
         const sqmath::HertzRadii&   radii,
         bool                        isNew)
 {
-	const Vector3r newNormal  = toYade(contact.normal);
-	const Vector3r meanNormal = normal + newNormal; // vanishes when the normal flips (a wall crossed): twist about the new one
-	const Vector3r twistAxis  = isNew || meanNormal.squaredNorm() < 1e-12 ? newNormal : meanNormal.normalized();
-	const Real     twist      = 0.5 * (s1.angVel + s2.angVel).dot(twistAxis) * dt;
-	tangentRotation         = isNew ? Quaternionr::Identity() : Quaternionr(AngleAxisr(twist, newNormal)) * Quaternionr::FromTwoVectors(normal, newNormal);
-	normal                  = newNormal;
-	contactPoint            = toYade(contact.contactPoint);
-	point1                  = toYade(contact.point1);
-	point2                  = toYade(contact.point2);
-	penetrationDepth        = contact.depth;
-	branch1                 = contactPoint - s1.pos;
-	branch2                 = contactPoint - (s2.pos + shift2);
-	refR1                   = branch1.norm();
-	refR2                   = branch2.norm();
-	relativeVelocity        = (s2.vel + shiftVelocity2 + s2.angVel.cross(branch2)) - (s1.vel + s1.angVel.cross(branch1));
-	relativeAngularVelocity = s2.angVel - s1.angVel;
+	const Vector3r newNormal          = toYade(contact.normal);
+	const Vector3r meanNormal         = normal + newNormal; // vanishes when the normal flips (a wall crossed): twist about the new one
+	const Vector3r twistAxis          = isNew || meanNormal.squaredNorm() < 1e-12 ? newNormal : meanNormal.normalized();
+	const Real     twist              = 0.5 * (s1.angVel + s2.angVel).dot(twistAxis) * dt;
+	tangentRotation                   = isNew ? Quaternionr::Identity() : twistAbout(newNormal, twist) * Quaternionr::FromTwoVectors(normal, newNormal);
+	normal                            = newNormal;
+	contactPoint                      = toYade(contact.contactPoint);
+	point1                            = toYade(contact.point1);
+	point2                            = toYade(contact.point2);
+	penetrationDepth                  = contact.depth;
+	branch1                           = contactPoint - s1.pos;
+	branch2                           = contactPoint - (s2.pos + shift2);
+	refR1                             = branch1.norm();
+	refR2                             = branch2.norm();
+	relativeVelocity                  = (s2.vel + shiftVelocity2 + s2.angVel.cross(branch2)) - (s1.vel + s1.angVel.cross(branch1));
+	relativeAngularVelocity           = s2.angVel - s1.angVel;
 	const Vector3r tangentialVelocity = relativeVelocity - relativeVelocity.dot(normal) * normal;
 	shearIncrement                    = tangentialVelocity * dt;
 	hertzRadius                       = radii.forceRadius;

@@ -74,10 +74,12 @@ namespace {
 		}
 	}
 
-	// Whether ContactBookkeeper records the contact of these bodies (a clump member's or a facet's, body 1).
+	// Whether ContactBookkeeper records the contact of these bodies (a clump member's or a facet's, body 1). Asked of
+	// every contact of a bed without clumps or facets: the class index costs a virtual call, a dynamic_cast across
+	// YADE's libraries compares type names.
 	bool isRecordedByBookkeeper(const Body& b1, const Body& b2)
 	{
-		return b1.isClumpMember() || b2.isClumpMember() || dynamic_cast<const Facet*>(b1.shape.get());
+		return b1.isClumpMember() || b2.isClumpMember() || (b1.shape && b1.shape->getClassIndex() == Facet::getClassIndexStatic());
 	}
 
 	// Mass of the body that moves: a clump member's clump carries the mass.
