@@ -34,8 +34,8 @@ plugin's ms per step over that of the peer window that follows it (paired, so th
 cancels). Contacts at the start and the end of the timed steps: the plugin's real particle-particle interactions,
 LIGGGHTS's pair/gran/local rows with a non-zero force.
 
-Output: a markdown table, ``<out>/liggghts-<date>.json`` (figures, machine, command) and the deck
-``<out>/in.bed`` with its poses. Target (issue on scale): plugin cost per step <= 0.75x the best peer's.
+Output: a markdown table, ``<out>/liggghts-<date>.json`` (figures, machine, command; rewritten after every round of
+windows) and the deck ``<out>/in.bed`` with its poses. Target (issue on scale): plugin cost per step <= 0.75x the best peer's.
 """
 import argparse
 import datetime
@@ -130,7 +130,7 @@ def pluginWindow(poses, width, half, options, radiiTolerance=None):
 	for _ in range(options.steps):
 		O.step()
 	wall = time.perf_counter() - start
-	return {'msPerStep': 1e3 * wall / options.steps, 'contacts': (before, particleContacts(ids)), 'timeStep': O.dt}
+	return {'msPerStep': 1e3 * wall / options.steps, 'contacts': (before, particleContacts(ids))}
 
 
 def deck(poses, width, half, dt, options, radii, preSteps, steps):
@@ -178,6 +178,8 @@ def peerWindow(folder, liggghts):
 	if done.returncode != 0:
 		raise RuntimeError("LIGGGHTS failed (exit %d) in %s:\n%s" % (done.returncode, folder, (done.stdout + done.stderr)[-2000:]))
 	loops = re.findall(r'Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps', done.stdout)
+	if not loops:
+		raise RuntimeError("LIGGGHTS printed no loop time in %s:\n%s" % (folder, done.stdout[-2000:]))
 	seconds, steps = float(loops[-1][0]), int(loops[-1][1])
 	return {'msPerStep': 1e3 * seconds / steps, 'contacts': dumpedContacts(os.path.join(folder, 'contacts.dump'))}
 
@@ -192,6 +194,51 @@ def dumpedContacts(path):
 		return sum(1 for row in rows if any(float(x) != 0 for x in row[:3]))
 
 	return touching(blocks[0]), touching(blocks[-1])
+
+
+def summary(runs, options, dt, settledSpeed):
+	"""Medians, ratios and the target from the windows so far."""
+	rows = {
+	        name: {
+	                'msPerStep': median([w['msPerStep'] for w in windows]),
+	                'msPerStepAll': [w['msPerStep'] for w in windows],
+	                'particleContactsStartEnd': windows[-1]['contacts']
+	        } for name, windows in runs.items()
+	}
+	peers = [name for name in rows if name.startswith('liggghts')]
+	for row in rows.values():
+		row['ratioToPlugin'] = row['msPerStep'] / rows['plugin']['msPerStep']
+	for name in peers:  # each window's peer against the plugin window just before it: the machine's drift cancels
+		rows[name]['pairedRatiosPluginToPeer'] = [p['msPerStep'] / q['msPerStep'] for p, q in zip(runs['plugin'], runs[name])]
+		rows[name]['pairedRatioPluginToPeer'] = median(rows[name]['pairedRatiosPluginToPeer'])
+	result = {
+	        'benchmark': 'settled bed of ellipsoids, plugin against LIGGGHTS superquadrics',
+	        'date': datetime.date.today().isoformat(),
+	        'machine': machine(),
+	        'command': ' '.join(['yade', '-j%d' % O.numThreads, '-n', '-x'] + sys.argv),
+	        'options': {k: v for k, v in vars(options).items()},
+	        'timeStep': dt,
+	        'maxSpeedAfterSettling': settledSpeed,
+	        'results': rows,
+	}
+	if peers:
+		best = min(peers, key=lambda p: rows[p]['msPerStep'])
+		ratio = rows[best]['pairedRatioPluginToPeer']
+		result['target'] = {
+		        'target': 'plugin / best peer (%s) per step, median of paired windows, <= %g' % (best, TARGET_RATIO),
+		        'value': ratio,
+		        'medians': rows['plugin']['msPerStep'] / rows[best]['msPerStep'],
+		        'pass': ratio <= TARGET_RATIO
+		}
+	return result
+
+
+def writeResult(result, options):
+	"""<out>/liggghts-<date>.json; returns its path."""
+	path = os.path.join(options.out, 'liggghts-%s.json' % result['date'])
+	with open(path, 'w') as handle:
+		json.dump(result, handle, indent=1)
+	return path
 
 
 def main():
@@ -227,41 +274,9 @@ def main():
 		        "    window %d/%d: %s" % (rep + 1, options.repeats, '  '.join('%s %.3f ms/step' % (k, v[-1]['msPerStep']) for k, v in runs.items())),
 		        flush=True
 		)
-	rows = {
-	        name: {
-	                'msPerStep': median([w['msPerStep'] for w in windows]),
-	                'msPerStepAll': [w['msPerStep'] for w in windows],
-	                'particleContactsStartEnd': windows[-1]['contacts']
-	        } for name, windows in runs.items()
-	}
-	peers = [name for name in rows if name.startswith('liggghts')]
-	for row in rows.values():
-		row['ratioToPlugin'] = row['msPerStep'] / rows['plugin']['msPerStep']
-	for name in peers:  # each window's peer against the plugin window just before it: the machine's drift cancels
-		rows[name]['pairedRatiosPluginToPeer'] = [p['msPerStep'] / q['msPerStep'] for p, q in zip(runs['plugin'], runs[name])]
-		rows[name]['pairedRatioPluginToPeer'] = median(rows[name]['pairedRatiosPluginToPeer'])
-	result = {
-	        'benchmark': 'settled bed of ellipsoids, plugin against LIGGGHTS superquadrics',
-	        'date': datetime.date.today().isoformat(),
-	        'machine': machine(),
-	        'command': ' '.join(['yade', '-j%d' % O.numThreads, '-n', '-x'] + sys.argv),
-	        'options': {k: v for k, v in vars(options).items()},
-	        'timeStep': dt,
-	        'maxSpeedAfterSettling': settledSpeed,
-	        'results': rows,
-	}
-	if peers:
-		best = min(peers, key=lambda p: rows[p]['msPerStep'])
-		ratio = rows[best]['pairedRatioPluginToPeer']
-		result['target'] = {
-		        'target': 'plugin / best peer (%s) per step, median of paired windows, <= %g' % (best, TARGET_RATIO),
-		        'value': ratio,
-		        'medians': rows['plugin']['msPerStep'] / rows[best]['msPerStep'],
-		        'pass': ratio <= TARGET_RATIO
-		}
-	path = os.path.join(options.out, 'liggghts-%s.json' % result['date'])
-	with open(path, 'w') as handle:
-		json.dump(result, handle, indent=1)
+		result = summary(runs, options, dt, settledSpeed)
+		path = writeResult(result, options)  # as the run goes
+	rows = result['results']
 	print()
 	print("| code | ms/step (windows) | particle contacts, start -> end of the last window | x plugin |")
 	print("|---|---|---|---|")
