@@ -4,6 +4,7 @@
 #include <core/Interaction.hpp>
 #include <core/Scene.hpp>
 #include <omp.h>
+#include <optional>
 #include <type_traits>
 
 namespace yade {
@@ -162,16 +163,17 @@ bool Ig2_Superellipsoid_Base::store(
 /* Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom */
 
 namespace {
-	// Ig2_Superellipsoid_Base::hertzRadiiTolerance: the geometry of an existing contact whose Hertz radii still hold, its
-	// points `local1`, `local2` (bodies' frames) being within `reach` [m] of where they were computed; else nullptr.
-	const SuperellipsoidGeom* keptRadii(const shared_ptr<Interaction>& c, const sqmath::Vec3& local1, const sqmath::Vec3& local2, Real reach)
+	// Ig2_Superellipsoid_Base::hertzRadiiTolerance: the Hertz radii of an existing contact that still hold, its points
+	// `local1`, `local2` (bodies' frames) being within `reach` [m] of where they were computed; else none.
+	std::optional<sqmath::HertzRadii> keptRadii(const shared_ptr<Interaction>& c, const sqmath::Vec3& local1, const sqmath::Vec3& local2, Real reach)
 	{
-		if (!(reach > 0) || !c->isReal() || !c->geom) return nullptr;
+		if (!(reach > 0) || !c->isReal() || !c->geom) return std::nullopt;
 		const auto& g      = static_cast<const SuperellipsoidGeom&>(*c->geom);
 		const Real  reach2 = reach * reach;
 		const bool  holds  = g.radiiReusable && (toMath(g.radiiLocal1) - local1).squaredNorm() <= reach2
 		        && (toMath(g.radiiLocal2) - local2).squaredNorm() <= reach2;
-		return holds ? &g : nullptr;
+		if (!holds) return std::nullopt;
+		return sqmath::HertzRadii { g.hertzRadius, g.contactRadius, 1 };
 	}
 
 	// After a contact computed its radii at the points `local1`, `local2`: whether and where they may be kept.
@@ -228,13 +230,13 @@ namespace {
 		functor.record(contact, c->getId1(), c->getId2());
 		const bool solved = contact.converged;
 		if (!solved) contact = sqmath::separatingAxisContact(p1, pose1, p2, pose2, previousNormal); // counted; never a gap when overlapping
-		sqmath::HertzRadii        radii {};
-		const SuperellipsoidGeom* kept = nullptr;
+		sqmath::HertzRadii                radii {};
+		std::optional<sqmath::HertzRadii> kept;
 		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
 			const Real reach = functor.hertzRadiiTolerance * std::min(p1.halfLengths.minCoeff(), p2.halfLengths.minCoeff());
 			if (solved) kept = keptRadii(c, warm.local1, warm.local2, reach);
 			if (kept) {
-				radii = { kept->hertzRadius, kept->contactRadius, 1 };
+				radii = *kept;
 				functor.counters.recordRadiiReused();
 			} else {
 				radii = functor.hertzRadiiFor(
@@ -344,10 +346,9 @@ namespace {
 	{
 		if (!contact.overlapping && !c->isReal() && !force) return false;
 		// The boundary is flat: the radii depend on the particle's point only.
-		const sqmath::Vec3        local = pose.orientation.conjugate() * (contact.point2 - pose.position);
-		const SuperellipsoidGeom* kept
-		        = keptRadii(c, sqmath::Vec3::Zero(), local, functor.hertzRadiiTolerance * particle.params.halfLengths.minCoeff());
-		const sqmath::HertzRadii radii = kept ? sqmath::HertzRadii { kept->hertzRadius, kept->contactRadius, 1 }
+		const sqmath::Vec3       local = pose.orientation.conjugate() * (contact.point2 - pose.position);
+		const auto               kept = keptRadii(c, sqmath::Vec3::Zero(), local, functor.hertzRadiiTolerance * particle.params.halfLengths.minCoeff());
+		const sqmath::HertzRadii radii = kept ? *kept
 		                                      : functor.hertzRadiiFor(
 		                                              sqmath::ContactSurface {},
 		                                              sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere),
