@@ -26,7 +26,8 @@ target_compile_definitions(superellipsoid_math_usage INTERFACE EIGEN_DONT_VECTOR
 file(GLOB MATH_SOURCES CONFIGURE_DEPENDS pkg/superellipsoid/math/*.cpp)
 add_library(superellipsoid_math STATIC ${MATH_SOURCES})
 target_link_libraries(superellipsoid_math PUBLIC superellipsoid_math_usage)
-target_compile_options(superellipsoid_math PRIVATE -Wall -Wextra)
+# -O3 (no fast-math, so bit-identical results): the pair solver 0.86-0.90x the time of -O2 (tests/unit/bench_contact).
+target_compile_options(superellipsoid_math PRIVATE -Wall -Wextra -O3)
 
 # A library of translation units that include YADE's headers (minutes each). They compile as an object library
 # (NAME_objects), which waits for no other target, so that the plugin's and the renderer's all compile in parallel;

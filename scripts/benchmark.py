@@ -11,8 +11,9 @@ Scene (the same for every model and size)
 Particles: prolate ellipsoids of aspect ratio ``--aspect`` (default 2) and volume-equivalent diameter ``--diameter``
 (0.01 m), FrictMat E = 1e7 Pa, nu = 0.3, rho = 2500 kg/m^3, friction 0.5, restitution 0.5, Hertz-Mindlin
 (``superellipsoid.engines``), each model at its own time step ``criticalTimeStep()``, the collider's verlet distance
-``--verlet`` times the smallest half-length or sphere radius (default 0.1, as ``engines()``; several values, e.g.
-``--verlet 0.5,0.1``, run every model at each, in the same alternation, named model@value).
+``--verlet`` times the smallest half-length or sphere radius (default ``auto``, ``engines()``'s own: 0.03 for
+super-ellipsoids, 0.1 for spheres and clumps; several values, e.g. ``--verlet 0.1,0.03``, run every model at each, in
+the same alternation, named model@value).
 
 1. Bed: N ellipsoids on a lattice (long axes along x, each tilted by up to 15 deg about a random axis, random seed
    ``--seed``) in a box of five :yref:`Wall`s with a square floor (footprint about twice the height) settle under
@@ -83,9 +84,10 @@ def parse():
 	)
 	parser.add_argument(
 	        '--verlet',
-	        default='0.1',
-	        help="the collider's verlet distance relative to the smallest half-length or sphere radius, comma separated; "
-	        "with several values every model runs at each, named model@value (an A/B in one process); default %(default)s"
+	        default='auto',
+	        help="the collider's verlet distance relative to the smallest half-length or sphere radius, comma separated, "
+	        "'auto' for engines()' own per model; with several values every model runs at each, named model@value (an A/B "
+	        "in one process); default %(default)s"
 	)
 	parser.add_argument('--compare-threads', action='store_true', help="run -j1 and -j2 yade subprocesses and compare them")
 	options = parser.parse_args(sys.argv[1:])
@@ -95,14 +97,14 @@ def parse():
 		if m not in MODELS:
 			parser.error("unknown model %r (choose from %s)" % (m, ', '.join(MODELS)))
 	try:
-		verlets = [float(v) for v in options.verlet.split(',') if v]
+		verlets = [None if v == 'auto' else float(v) for v in options.verlet.split(',') if v]
 	except ValueError:
-		parser.error("--verlet takes numbers, got %r" % options.verlet)
-	if not verlets or not all(math.isfinite(v) and v >= 0 for v in verlets):
-		parser.error("--verlet takes finite numbers >= 0, got %r" % options.verlet)
+		parser.error("--verlet takes numbers or 'auto', got %r" % options.verlet)
+	if not verlets or not all(v is None or (math.isfinite(v) and v >= 0) for v in verlets):
+		parser.error("--verlet takes finite numbers >= 0 or 'auto', got %r" % options.verlet)
 	options.verletOf = {m: verlets[0] for m in options.modelList}
 	if len(verlets) > 1:
-		options.verletOf = {'%s@%g' % (m, v): v for m in options.modelList for v in verlets}
+		options.verletOf = {'%s@%s' % (m, 'auto' if v is None else '%g' % v): v for m in options.modelList for v in verlets}
 		options.modelList = list(options.verletOf)
 	return options
 
@@ -138,7 +140,12 @@ def buildFlow(name, poses, width, options, half):
 			multisphere(centre, half, int(model[2:]), orientation, mat)
 	withBodies = residentBytes()
 	tilt = math.radians(options.tilt)
-	O.engines = engines(gravity=(0, GRAVITY * math.sin(tilt), -GRAVITY * math.cos(tilt)), damping=0.0, restitution=0.5, verletDist=-options.verletOf[name])
+	O.engines = engines(
+	        gravity=(0, GRAVITY * math.sin(tilt), -GRAVITY * math.cos(tilt)),
+	        damping=0.0,
+	        restitution=0.5,
+	        verletDist=None if options.verletOf[name] is None else -options.verletOf[name]
+	)
 	O.dt = criticalTimeStep()
 	O.run(int(math.ceil(options.pre_time / O.dt)), True)
 	interactionBytes, real = residentBytes() - withBodies, realContacts()

@@ -22,7 +22,7 @@ def engines(
         normalStiffness=0.0,
         relativeTolerance=None,
         maxIterations=None,
-        verletDist=-0.1,
+        verletDist=None,
         hertzRadiiTolerance=None
 ):
 	"""The full engine list for super-ellipsoids, spheres and multi-sphere clumps against walls, facets and boxes.
@@ -41,10 +41,12 @@ def engines(
 	    before its Hertz radii are recomputed; 0 recomputes them every step; None: the functors' default
 	    (:yref:`Ig2_Superellipsoid_Base.hertzRadiiTolerance`, 1e-4).
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
-	    radius; 0 runs the collider every step. The default, 0.1 of the smallest size (YADE's own is 0.5), keeps fewer
-	    potential pairs for the interaction loop to visit each step (a third fewer for aspect-2 ellipsoids, three
-	    quarters fewer for spheres, four fifths for clumps of 5-9 spheres) while the collider, run more often, stays
-	    at 0.2-2.2 % of the step (README, Performance).
+	    radius; 0 runs the collider every step. None (default): 0.03 of the smallest size in scenes with super-ellipsoids,
+	    0.1 in scenes of spheres and clumps only (YADE's own is 0.5), decided at the collider's first run with particles
+	    (:yref:`SuperellipsoidCollider.superellipsoidVerletDist`). Smaller margins leave fewer potential pairs for the
+	    interaction loop to visit each step while the collider runs more often: with the rotation margin of 0.02 rad the
+	    super-ellipsoids' flowing bed keeps half as many and runs 0.8x as long, with the collider at about 1 % of the step;
+	    spheres gain nothing below 0.1 and clumps lose (README, Performance).
 	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, NewtonIntegrator]; the collider
 	    is labelled ``collider`` (as in YADE's default engines, and as yade.mpy expects: see :func:`prepareForMpy`), the
 	    loop ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
@@ -76,7 +78,8 @@ def engines(
 	        SuperellipsoidCollider(
 	                [Bo1_Superellipsoid_Aabb(), Bo1_Sphere_Aabb(),
 	                 Bo1_Facet_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()],
-	                verletDist=verletDist,
+	                verletDist=-0.1 if verletDist is None else verletDist,
+	                superellipsoidVerletDist=-0.03 if verletDist is None else 0,
 	                label='collider'
 	        ),
 	        InteractionLoop(

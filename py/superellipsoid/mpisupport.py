@@ -35,6 +35,8 @@ def prepareForMpy():
 	if collider.label != 'collider':
 		collider.label = 'collider'
 		O.engines = O.engines  # publishes the label (mpy uses the name `collider`)
+	if collider.superellipsoidVerletDist != 0 and any(b is not None and isinstance(b.shape, Superellipsoid) for b in O.bodies):
+		collider.verletDist, collider.superellipsoidVerletDist = collider.superellipsoidVerletDist, 0
 	if collider.verletDist < 0:
 		collider.verletDist = -collider.verletDist * _smallestParticleSize()
 	_findSubclassesInMpy()

@@ -127,6 +127,13 @@ namespace {
 		return 0;
 	}
 
+	bool holdsSuperellipsoids(const Scene& scene)
+	{
+		for (const auto& b : *scene.bodies)
+			if (b && dynamic_cast<const Superellipsoid*>(b->shape.get())) return true;
+		return false;
+	}
+
 	// Smallest sphere radius or super-ellipsoid half-length in the scene (infinity if none).
 	Real smallestParticleSize(const Scene& scene)
 	{
@@ -205,6 +212,10 @@ void SuperellipsoidCollider::action()
 	if (!coplanarEdges || facets != facetsOfTable) {
 		coplanarEdges = boost::make_shared<const std::vector<unsigned char>>(findCoplanarFacetEdges(*scene));
 		facetsOfTable = facets;
+	}
+	if (superellipsoidVerletDist != 0 && holdsSuperellipsoids(*scene)) {
+		verletDist               = superellipsoidVerletDist;
+		superellipsoidVerletDist = 0;
 	}
 	if (verletDist < 0) {
 		const Real size = smallestParticleSize(*scene);
