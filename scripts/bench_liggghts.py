@@ -18,7 +18,7 @@ under gravity -z in a box of five walls (``superellipsoid.benchmarking.settledBe
 at the plugin's ``criticalTimeStep()``:
 
 - the plugin: ``superellipsoid.engines`` (Hertz-Mindlin, Hertz radii from the surfaces' curvatures, kept while a contact
-  stays put: ``hertzRadiiTolerance``), verlet distance 0.1 of the smallest half-length; ``--radii-tolerances 0`` adds
+  stays put: ``hertzRadiiTolerance``), verlet distance 0.03 of the smallest half-length (``engines()``' default); ``--radii-tolerances 0`` adds
   a run that recomputes the radii every step (``plugin@0``), in the same alternation;
 - LIGGGHTS: ``atom_style superquadric``, ``pair_style gran model hertz tangential history surface superquadric``, the
   walls as ``wall/gran`` primitive planes with the same model, ``fix nve/superquadric``, the same material and time
@@ -67,7 +67,9 @@ def parse():
 	parser.add_argument('--steps', type=int, default=2000, help="timed steps per window; default %(default)s")
 	parser.add_argument('--repeats', type=int, default=5)
 	parser.add_argument('--seed', type=int, default=1)
-	parser.add_argument('--skin', type=float, default=-0.1, help="LIGGGHTS neighbour skin [m]; negative: relative to the smallest half-length")
+	parser.add_argument(
+	        '--skin', type=float, default=-0.03, help="LIGGGHTS neighbour skin [m]; negative: relative to the smallest half-length; default %(default)s"
+	)
 	parser.add_argument('--peer-radii', default='volume,gaussian', help="LIGGGHTS Hertz radii among %s; default %%(default)s" % ', '.join(PEER_RADII))
 	parser.add_argument('--curvature-limit', type=float, default=0.01, help="LIGGGHTS curvatureLimitFactor of curvature radii; default %(default)s")
 	parser.add_argument(
