@@ -43,10 +43,10 @@ def engines(
 	:param float verletDist: the collider's verlet distance [m]; negative: relative to the smallest half-length or sphere
 	    radius; 0 runs the collider every step. None (default): 0.03 of the smallest size in scenes with super-ellipsoids,
 	    0.1 in scenes of spheres and clumps only (YADE's own is 0.5); the former is applied at the collider's first run
-	    that sees super-ellipsoids (:yref:`SuperellipsoidCollider.superellipsoidVerletDist`). Smaller margins leave fewer potential pairs for the
-	    interaction loop to visit each step while the collider runs more often: with the rotation margin of 0.02 rad the
-	    super-ellipsoids' flowing bed keeps half as many and runs 0.8x as long, with the collider at about 1 % of the step;
-	    spheres gain nothing below 0.1 and clumps lose (README, Performance).
+	    that sees super-ellipsoids (:yref:`SuperellipsoidCollider.superellipsoidVerletDist`). Smaller margins leave
+	    fewer potential pairs for the interaction loop to visit each step while the collider runs more often: with the
+	    rotation margin of 0.02 rad the super-ellipsoids' flowing bed keeps half as many and runs 0.8x as long, with the
+	    collider at about 1 % of the step; spheres gain nothing below 0.1 and clumps lose (README, Performance).
 	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, NewtonIntegrator]; the collider
 	    is labelled ``collider`` (as in YADE's default engines, and as yade.mpy expects: see :func:`prepareForMpy`), the
 	    loop ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.

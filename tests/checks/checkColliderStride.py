@@ -22,9 +22,12 @@ def _strideCheck():
 
 	smallest = 0.01
 
+	def material():
+		return O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+
 	def build(engineList):
 		rng = random.Random(3)
-		mat = O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+		mat = material()
 		for axis, pos, sense in ((0, -0.14, 1), (0, 0.14, -1), (1, -0.06, 1), (1, 0.06, -1), (2, -0.06, 1), (2, 0.06, -1)):
 			O.bodies.append(utils.wall(pos, axis=axis, sense=sense, material=mat))
 		ids = []
@@ -102,14 +105,14 @@ def _strideCheck():
 
 	O.switchToScene(0)
 	O.resetThisScene()
-	mat = O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+	mat = material()
 	O.bodies.append([utils.sphere((0.05 * i, 0, 0), 0.004, material=mat) for i in range(3)])
 	O.engines = engines(gravity=(0, 0, 0))
 	O.dt = 1e-6
 	O.step()
 	check(abs(O.engines[1].verletDist - 0.1 * 0.004) < 1e-15, "engines()' verlet distance for spheres is %g, not 0.1 x radius" % O.engines[1].verletDist)
 	O.resetThisScene()
-	mat = O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
+	mat = material()
 	O.bodies.append(superellipsoid((0, 0, 0), (0.02, 0.01, 0.005), (2, 2), material=mat))
 	O.engines = engines(gravity=(0, 0, 0), verletDist=-0.2)
 	O.dt = 1e-6
