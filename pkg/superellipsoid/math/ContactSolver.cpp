@@ -107,11 +107,12 @@ namespace {
 	[[gnu::flatten]] PotentialsAt potentialsOnRay(const ShapeParams& a, const ShapeParams& b, const RelativeFrame& toB, const Vec3& y)
 	{
 		PotentialsAt p;
-		p.own          = scaledPotential(a, y);
-		const double G = std::sqrt(p.own.value + 1);
-		p.point        = y / G;
-		p.own.value    = 0;
-		p.own.gradient /= G;
+		p.own                 = scaledPotential(a, y);
+		const double G        = std::sqrt(p.own.value + 1);
+		const double inverseG = 1 / G;
+		p.point               = y * inverseG;
+		p.own.value           = 0;
+		p.own.gradient *= inverseG;
 		p.other          = scaledPotential(b, toB.rotation * p.point + toB.offset);
 		p.other.gradient = toB.rotation.transpose() * p.other.gradient;
 		p.other.hessian  = toB.rotation.transpose() * p.other.hessian * toB.rotation;
@@ -128,34 +129,38 @@ namespace {
 		double lambda;       // least-squares multiplier
 		double misalignment; // sine of the angle between grad psiB and the normal of A: the scale-free KKT residual
 		double decrement;    // predicted decrease of psiB
-		double normalTurn;   // predicted rotation (rad) of the normal of A and of psiB's level set over the step
 	};
 
 	[[gnu::flatten]] TangentStep kktNewtonStep(const PotentialsAt& p, double maxStep)
 	{
 		const Vec3&  gA     = p.own.gradient;
 		const Vec3&  gB     = p.other.gradient;
-		const double gAnorm = gA.norm(), gBnorm = gB.norm();
-		const Vec3   n = gA / gAnorm;
+		const double gAnorm = gA.norm(), gBnorm = gB.norm(), inverseA = 1 / gAnorm;
+		const Vec3   n = gA * inverseA;
 		TangentStep  s;
-		s.lambda      = -gB.dot(gA) / (gAnorm * gAnorm);
+		s.lambda      = -gB.dot(n) * inverseA;
 		const Mat32 T = tangentBasis(n);
 		const Vec2  g = T.transpose() * gB;
 		Mat2        W = T.transpose() * (p.other.hessian + s.lambda * p.own.hessian) * T;
 		W(0, 1) = W(1, 0) = 0.5 * (W(0, 1) + W(1, 0));
 		Vec2 d            = -modifiedInverse(W, g, gBnorm / maxStep); // the floor bounds the step by maxStep along that eigenvector
 		if (!(d.norm() <= maxStep)) d *= maxStep / d.norm();
-		s.step           = T * d;
-		s.misalignment   = gBnorm > 0 ? g.norm() / gBnorm : 0;
-		s.decrement      = -g.dot(d);
-		const Vec3 turnA = p.own.hessian * s.step, turnB = p.other.hessian * s.step;
-		s.normalTurn = (turnA - turnA.dot(n) * n).norm() / gAnorm;
-		if (gBnorm > 0) {
-			const Vec3 m = gB / gBnorm;
-			s.normalTurn = std::max(s.normalTurn, (turnB - turnB.dot(m) * m).norm() / gBnorm);
-		} else
-			s.normalTurn = std::numeric_limits<double>::infinity();
+		s.step         = T * d;
+		s.misalignment = gBnorm > 0 ? g.norm() / gBnorm : 0;
+		s.decrement    = -g.dot(d);
 		return s;
+	}
+
+	// Predicted rotation (rad) of the normal of A and of psiB's level set over the step (infinite where psiB is flat).
+	double normalTurn(const PotentialsAt& p, const Vec3& step)
+	{
+		const auto turnOf = [&step](const Potential& psi) {
+			const double gradNorm = psi.gradient.norm();
+			if (!(gradNorm > 0)) return std::numeric_limits<double>::infinity();
+			const Vec3 n = psi.gradient / gradNorm, turn = psi.hessian * step;
+			return (turn - turn.dot(n) * n).norm() / gradNorm;
+		};
+		return std::max(turnOf(p.own), turnOf(p.other));
 	}
 
 	// Converged when the step is below the length tolerance, or when it no longer changes the normals nor psiB
@@ -163,11 +168,12 @@ namespace {
 	// From a warm start (the previous step's solution, so inside Newton's quadratic region) a step shorter than
 	// sqrt(tol) * size leaves an error below tol * size once applied to second order, which the caller does: that
 	// spares the confirming iteration. The residual check guards against a small step caused by a huge Hessian.
-	bool isConverged(const TangentStep& s, double gradientB, double tolLength, double tol, bool warm)
+	// The normals' turn is only computed when the step is not already short (the common, warm case).
+	bool isConverged(const PotentialsAt& p, const TangentStep& s, double tolLength, double tol, bool warm)
 	{
+		if (!(s.misalignment < std::sqrt(tol))) return false;
 		const double stepLimit = warm ? tolLength / std::sqrt(tol) : tolLength;
-		const bool   stepSmall = s.step.norm() < stepLimit || (s.normalTurn < tol && s.decrement < tolLength * gradientB);
-		return stepSmall && s.misalignment < std::sqrt(tol);
+		return s.step.norm() < stepLimit || (s.decrement < tolLength * p.other.gradient.norm() && normalTurn(p, s.step) < tol);
 	}
 
 	// Backtracking on psiB along the projected step (every trial is put back on surface A by the gauge), so the
@@ -217,7 +223,7 @@ namespace {
 			r.normal            = p.own.gradient.normalized();
 			r.otherPotential    = p.other.value; // its change over a converged step is of second order
 			r.lambda            = s.lambda;
-			if (isConverged(s, p.other.gradient.norm(), tolLength, settings.relativeTolerance, warm && r.iterations == 1)) {
+			if (isConverged(p, s, tolLength, settings.relativeTolerance, warm && r.iterations == 1)) {
 				// Converged on the normal and depth while the step is still long (flat faces): the current point is on
 				// the surface and as deep as any within tolerance; such a step is not to be trusted to second order.
 				if (s.step.norm() > std::sqrt(settings.relativeTolerance) * a.halfLengths.minCoeff()) {
@@ -681,7 +687,7 @@ namespace {
 	Mat2 surfaceCurvature(const ContactSurface& b, const Mat32& directions)
 	{
 		if (b.sphere) return Mat2::Identity() / b.shape->halfLengths[0];
-		return curvatureAlong(*b.shape, radialProjection(*b.shape, b.localPoint), directions);
+		return curvatureAlong(*b.shape, rayThrough(b.localPoint), directions);
 	}
 }
 

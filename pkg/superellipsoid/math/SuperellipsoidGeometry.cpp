@@ -371,12 +371,14 @@ Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation) { return sup
 
 Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions)
 {
-	// K = P H P / |grad psi| with the tangent projector P = I - n n^T: D^T K D = (P D)^T H (P D) / |grad psi|.
-	const Potential psi      = scaledPotential(p, x);
-	const double    gradNorm = psi.gradient.norm();
-	const Vec3      n        = psi.gradient / gradNorm;
-	const Mat32     tangent  = directions - n * (n.transpose() * directions);
-	return tangent.transpose() * psi.hessian * tangent * (1 / gradNorm);
+	// K = P H P / |grad psi| at the surface point, with the tangent projector P = I - n n^T: D^T K D = (P D)^T H (P D) /
+	// |grad psi|. Along the ray through x the Hessian of psi = G^2 - 1 is constant and its gradient scales like G, so
+	// evaluating at x and multiplying by G(x) = sqrt(psi(x) + 1) gives the surface point's value without projecting x.
+	const Potential psi     = scaledPotential(p, x);
+	const double    inverse = 1 / psi.gradient.norm();
+	const Vec3      n       = psi.gradient * inverse;
+	const Mat32     tangent = directions - n * (n.transpose() * directions);
+	return tangent.transpose() * psi.hessian * tangent * (std::sqrt(psi.value + 1) * inverse);
 }
 
 } // namespace sqmath

@@ -67,7 +67,8 @@ double supportValue(const ShapeParams& p, const Vec3& dir);
 // any length). The rows of a sheared periodic cell's inverse shear give the half-extents in the cell's own frame.
 Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& directions);
 
-// Curvature (shape operator, 1/m) of the surface at a surface point x seen along the two local unit `directions`:
+// Curvature (shape operator, 1/m) of the surface at the surface point on the ray from the centre through x (x != 0; x
+// itself when on the surface) seen along the two local unit `directions`:
 // D^T K D with K the curvature tensor, symmetric, acting on the tangent plane at x (the directions are projected on it).
 // For orthonormal tangent directions at x its eigenvalues are the principal curvatures; t^T K t the normal curvature.
 Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions);
