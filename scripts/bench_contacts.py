@@ -33,8 +33,10 @@ work between steps (warm-static: warm-static; warm-moving and cold: warm-moving;
 Python also evicts the loop's data from the caches, as the other engines of a real step do. Newton statistics come from the functor's stats(): per pair (two
 deepest-point solves) and per solve (half of it); they count every Newton call (near pairs without contact too).
 
-Modes and kinds are alternated (A B A B ...) ``--repeats`` times; medians are reported. Output: a table on stdout and
-``<out>/bench_contacts.json``. Targets (of the scale issue): warm ellipsoid (s = 2) <= 4x sphere-sphere per
+Every super-ellipsoid sample is paired with a sphere sample of the reference mode timed right next to it (sphere
+first in even repeats, last in odd ones), so that a drift of the host's speed enters both; ``--repeats`` times.
+Reported: medians of the samples, and the ratio to the sphere as the median of the paired ratios. Output: a table on
+stdout and ``<out>/bench_contacts.json``. Targets (of the scale issue): warm ellipsoid (s = 2) <= 4x sphere-sphere per
 contact, <= 10x for indices up to 8; mean warm Newton iterations <= 3 per solve.
 """
 import argparse
@@ -260,33 +262,50 @@ def main():
 		)
 		piles.append(pile)
 	modes = ['warm-static', 'warm-moving', 'cold']
+	# each mode against the sphere pile in the comparable mode: the same Python work between steps (warm-moving and
+	# cold move the bodies from Python, which also evicts the loop's data from the caches)
+	sphereReference = {'warm-static': 'warm-static', 'warm-moving': 'warm-moving', 'cold': 'warm-moving', 'fresh': 'fresh'}
 	samples = {(p['label'], m): [] for p in piles for m in modes + ['fresh']}
 	newton = {(p['label'], m): [] for p in piles for m in modes + ['fresh']}
+	paired = {(p['label'], m): [] for p in piles for m in modes + ['fresh']}  # se sample / its sphere sample
+	sphere = piles[-1]
+
+	def sample(pile, mode):
+		"""Time one sample of the pile in the mode; return us per contact."""
+		O.switchToScene(pile['scene'])
+		if mode == 'fresh':
+			ns, stats = freshStep(pile)
+			steps = 1
+		else:
+			perStep, stats, steps = timedSteps(pile, mode, options)
+			ns = perStep
+		samples[(pile['label'], mode)].append(ns / pile['contacts'])
+		if stats:
+			newton[(pile['label'], mode)].append(dict(stats, steps=steps))
+		return ns / pile['contacts']
+
+	def pairedSample(pile, mode, rep):
+		reference = sphereReference[mode]
+		if rep % 2 == 0:
+			base = sample(sphere, reference)
+			value = sample(pile, mode)
+		else:
+			value = sample(pile, mode)
+			base = sample(sphere, reference)
+		paired[(pile['label'], mode)].append(value / base)
+
 	for rep in range(options.repeats):
 		for mode in modes:
-			for pile in piles:
-				if pile['kind'] == 'sphere' and mode == 'cold':
-					continue
-				O.switchToScene(pile['scene'])
-				perStep, stats, steps = timedSteps(pile, mode, options)
-				samples[(pile['label'], mode)].append(perStep / pile['contacts'])
-				if stats:
-					newton[(pile['label'], mode)].append(dict(stats, steps=steps))
+			for pile in piles[:-1]:
+				pairedSample(pile, mode, rep)
 		print("  repeat %d/%d done" % (rep + 1, options.repeats), flush=True)
 	for rep in range(options.fresh_repeats):
-		for pile in piles:
-			O.switchToScene(pile['scene'])
-			ns, stats = freshStep(pile)
-			samples[(pile['label'], 'fresh')].append(ns / pile['contacts'])
-			if stats:
-				newton[(pile['label'], 'fresh')].append(dict(stats, steps=1))
+		for pile in piles[:-1]:
+			pairedSample(pile, 'fresh', rep)
 	for pile in piles:  # the fresh runs must have recreated the same contacts
 		O.switchToScene(pile['scene'])
 		pile['contactsAfter'] = countContacts(pile)[0]
 
-	# each mode against the sphere pile in the comparable mode: the same Python work between steps (warm-moving and
-	# cold move the bodies from Python, which also evicts the loop's data from the caches)
-	sphereReference = {'warm-static': 'warm-static', 'warm-moving': 'warm-moving', 'cold': 'warm-moving', 'fresh': 'fresh'}
 	rows = []
 	for pile in piles:
 		row = {
@@ -308,7 +327,8 @@ def main():
 			        'min': min(us),
 			        'max': max(us),
 			        'samples': us,
-			        'ratioToSphere': median(values) / median(samples[('sphere', sphereReference[mode])])
+			        'ratioToSphere': median(paired[(pile['label'], mode)]) if pile['kind'] != 'sphere' else 1.0,
+			        'pairedRatios': paired[(pile['label'], mode)]
 			}
 			stats = newton[(pile['label'], mode)]
 			if stats:
@@ -324,8 +344,8 @@ def main():
 
 	print()
 	print(
-	        "Contact cost per contact (InteractionLoop time / steps / contacts), medians of %d; sphere = YADE's Ig2_Sphere_Sphere_ScGeom + Mindlin loop" %
-	        options.repeats
+	        "Contact cost per contact (InteractionLoop time / steps / contacts), medians of %d samples; x sphere: median of the ratios to the sphere sample "
+	        "timed next to each (sphere = YADE's Ig2_Sphere_Sphere_ScGeom + Mindlin loop)" % options.repeats
 	)
 	print()
 	print("| kind | contacts | solves/step | mode | us/contact | x sphere | Newton it./pair mean (max) | it./solve mean | failures |")
