@@ -14,7 +14,8 @@ with numerical damping 0.4, for ``--settle-time`` simulated seconds) and then fr
 the walls removed, and the engine list reduced to ForceResetter + InteractionLoop; every particle is then swollen by ``--swell`` (relative, default 0.5 %) about
 its centre, so that the overlaps are ~1 % of the size as in a dense flow (under its own weight the pile's are ~1e-4),
 and the collider re-creates the pairs once (nothing moves any more unless the script moves it). With ``O.timingEnabled`` the InteractionLoop's
-execTime is read over ``--steps`` steps and divided by steps x (real particle-particle contacts):
+execTime is read after each of ``--steps`` steps; a sample is the median step divided by the real particle-particle
+contacts (the median, as a host that steals the processor for a moment would otherwise weigh in a few steps):
 
 * ``warm-static``: the pile as it is: every warm start is the exact solution (best case);
 * ``warm-moving``: before each step every body is displaced by +-``--jitter`` times its smallest half-length along
@@ -190,7 +191,7 @@ def resetStats(pile):
 
 
 def timedSteps(pile, mode, options):
-	"""Run `steps` steps of the mode; return (ns of InteractionLoop per step, stats)."""
+	"""Run `steps` steps of the mode; return (median ns of InteractionLoop per step, stats, steps)."""
 	il = loop()
 	resetStats(pile)
 	O.timingEnabled = True
@@ -206,7 +207,8 @@ def timedSteps(pile, mode, options):
 		        ) for d, a in zip(rng.normal(size=(len(ids), 3)), rng.normal(size=(len(ids), 3)))
 		]
 	geoms = [I.geom for I in O.interactions if isinstance(I.geom, SuperellipsoidGeom)] if mode == 'cold' else None
-	t0, n0 = il.execTime, il.execCount
+	n0 = il.execCount
+	perStep = []
 	for step in range(options.steps):
 		if moving:
 			sign = 1 if step % 2 == 0 else -1
@@ -217,17 +219,17 @@ def timedSteps(pile, mode, options):
 		if mode == 'cold':
 			for g in geoms:
 				g.warmValid = False
-		if mode == 'warm-static':
-			O.run(options.steps, True)
-			break
+		t0 = il.execTime
 		O.step()
+		perStep.append(il.execTime - t0)
 	if moving and options.steps % 2 == 1:  # undo the last displacement
 		for i, (shift, turnPlus, turnMinus) in zip(ids, pile['jitter']):
 			state = O.bodies[i].state
 			state.pos = state.pos - shift
 			state.ori = turnMinus * state.ori
 	steps = il.execCount - n0
-	return (il.execTime - t0) / steps, functorStats(pile), steps
+	assert steps == options.steps
+	return median(perStep), functorStats(pile), steps
 
 
 def freshStep(pile):
