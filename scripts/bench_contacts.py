@@ -273,14 +273,13 @@ def main():
 	sphere = piles[-1]
 
 	def sample(pile, mode):
-		"""Time one sample of the pile in the mode; return us per contact."""
+		"""Time one sample of the pile in the mode; return ns per contact."""
 		O.switchToScene(pile['scene'])
 		if mode == 'fresh':
 			ns, stats = freshStep(pile)
 			steps = 1
 		else:
-			perStep, stats, steps = timedSteps(pile, mode, options)
-			ns = perStep
+			ns, stats, steps = timedSteps(pile, mode, options)
 		samples[(pile['label'], mode)].append(ns / pile['contacts'])
 		if stats:
 			newton[(pile['label'], mode)].append(dict(stats, steps=steps))
