@@ -125,6 +125,7 @@ namespace {
 	// eigenvalue is then raised so that the step always descends psiB, Newton's step kept along the other eigenvector.
 	// lambda comes from least squares, which keeps the convergence quadratic.
 	struct TangentStep {
+		Vec3   normal;       // outward unit normal of A at the point, local frame
 		Vec3   step;         // tangent to surface A, local frame
 		double lambda;       // least-squares multiplier
 		double misalignment; // sine of the angle between grad psiB and the normal of A: the scale-free KKT residual
@@ -136,8 +137,9 @@ namespace {
 		const Vec3&  gA     = p.own.gradient;
 		const Vec3&  gB     = p.other.gradient;
 		const double gAnorm = gA.norm(), gBnorm = gB.norm(), inverseA = 1 / gAnorm;
-		const Vec3   n = gA * inverseA;
 		TangentStep  s;
+		s.normal      = gA * inverseA;
+		const Vec3& n = s.normal;
 		s.lambda      = -gB.dot(n) * inverseA;
 		const Mat32 T = tangentBasis(n);
 		const Vec2  g = T.transpose() * gB;
@@ -220,7 +222,7 @@ namespace {
 			++r.iterations;
 			const TangentStep s = kktNewtonStep(p, maxStep);
 			r.point             = p.point;
-			r.normal            = p.own.gradient.normalized();
+			r.normal            = s.normal;
 			r.otherPotential    = p.other.value; // its change over a converged step is of second order
 			r.lambda            = s.lambda;
 			if (isConverged(p, s, tolLength, settings.relativeTolerance, warm && r.iterations == 1)) {
