@@ -12,7 +12,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 include(cmake/YadeEnvironment.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
-set(Python3_EXECUTABLE ${YADE_PYTHON})  # the headers of the Python yade runs, not whichever comes first on PATH
+# The headers and library of the Python yade runs, not of whichever comes first on PATH.
+set(Python3_EXECUTABLE ${YADE_PYTHON})
+set(Python3_INCLUDE_DIR ${YADE_PYTHON_INCLUDE_DIR})
+set(Python3_LIBRARY ${YADE_PYTHON_LIBRARY})
 find_package(Python3 ${YADE_PYTHON_VERSION} EXACT REQUIRED COMPONENTS Development)
 find_package(Boost 1.74 REQUIRED COMPONENTS python${YADE_PYTHON_TAG} serialization log system thread filesystem iostreams regex date_time chrono atomic)
 find_package(MPI REQUIRED COMPONENTS CXX)

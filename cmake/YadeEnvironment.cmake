@@ -28,11 +28,15 @@ function(run_yade_python out code failure)
   set(${out} "${_output}" PARENT_SCOPE)
 endfunction()
 
-run_yade_python(_python_facts "import site, sys, sysconfig; print(sysconfig.get_config_var('MULTIARCH')); print(site.getsitepackages()[0]); print('%d.%d' % sys.version_info[:2])"
+run_yade_python(_python_facts "import os, site, sys, sysconfig; g = sysconfig.get_config_var; print(g('MULTIARCH')); print(site.getsitepackages()[0]); print('%d.%d' % sys.version_info[:2]); print(sysconfig.get_path('include')); print(os.path.join(g('LIBDIR'), g('LDLIBRARY')))"
   "Could not run yade's Python ${YADE_PYTHON} (first line of ${YADE_LAUNCHER})")
 list(GET _python_facts 0 YADE_MULTIARCH)
 list(GET _python_facts 1 YADE_PYTHON_SITE_DIR)
 list(GET _python_facts 2 YADE_PYTHON_VERSION)
+# That Python's own headers and library: FindPython would otherwise take them from the first pythonX.Y-config on PATH
+# (pyenv, conda), another build of the same version.
+list(GET _python_facts 3 YADE_PYTHON_INCLUDE_DIR)
+list(GET _python_facts 4 YADE_PYTHON_LIBRARY)
 string(REPLACE "." "" YADE_PYTHON_TAG "${YADE_PYTHON_VERSION}")
 
 set(YADE_SUFFIX "${_yade_suffix}" CACHE STRING "Suffix of the installed yade build (Debian: -double, from the launcher's name)")
