@@ -4,7 +4,7 @@
 Run (a benchmark that prints figures; it checks nothing):
 
     yade -j1 -n -x scripts/benchmark.py [--sizes 1000,4000] [--models se,ms3,ms5,ms9,ms17,sph] [--repeats 3] [--out out]
-    yade -n -x scripts/benchmark.py --compare-threads [--sizes 1000,4000] [--models se]   # runs -j1 and -j2 subprocesses
+    yade -j2 -n -x scripts/benchmark.py --compare-threads [--sizes 1000,4000] [--models se]   # 1 and 2 threads, paired windows
 
 Scene (the same for every model and size)
 -----------------------------------------
@@ -42,6 +42,13 @@ and bytes per real contact and per interaction (potential pairs too) added by th
 process's peak resident memory. Targets: se per simulated second <= ms5; se >= 3x cheaper than ms17 (per simulated
 second); se per step <= 4x spheres; se cost per particle-step at each larger size within 1.25x of the smallest; -j2
 >= 1.85x faster than -j1 for se (``--compare-threads``).
+
+Threads (``--compare-threads``, in a ``yade -jN`` process, N >= 2): every model runs twice from the same poses, as
+model@j1 and model@jN, each in its own scene; a window of model@j1 runs every OpenMP loop of YADE and of the plugin on
+one thread (``omp_set_num_threads``), one of model@jN on N. The windows alternate, so each 1-thread window has an
+N-thread window timed next to it, and the speed-up is the median of the paired windows' ratios: on a host whose speed
+drifts from minute to minute, -j1 and -j2 processes run one after the other compare different minutes. (The 1-thread
+windows still sum YADE's N per-thread force arrays: a few microseconds per step.)
 """
 import argparse
 import datetime
@@ -49,7 +56,6 @@ import json
 import math
 import os
 import resource
-import subprocess
 import sys
 import time
 
@@ -89,7 +95,7 @@ def parse():
 	        "'auto' for engines()' own per model; with several values every model runs at each, named model@value (an A/B "
 	        "in one process); default %(default)s"
 	)
-	parser.add_argument('--compare-threads', action='store_true', help="run -j1 and -j2 yade subprocesses and compare them")
+	parser.add_argument('--compare-threads', action='store_true', help="run every model on 1 thread and on yade's -jN threads, in paired windows")
 	options = parser.parse_args(sys.argv[1:])
 	options.sizeList = [int(x) for x in options.sizes.split(',') if x]
 	options.modelList = [m for m in options.models.split(',') if m]
@@ -106,11 +112,27 @@ def parse():
 	if len(verlets) > 1:
 		options.verletOf = {'%s@%s' % (m, 'auto' if v is None else '%g' % v): v for m in options.modelList for v in verlets}
 		options.modelList = list(options.verletOf)
+	options.threadsOf = {}
+	if options.compare_threads:
+		if O.numThreads < 2:
+			parser.error("--compare-threads runs 1 against N threads: start yade with -j2 (or more)")
+		if len(verlets) > 1:
+			parser.error("--compare-threads takes one --verlet value")
+		options.threadsOf = {'%s@j%d' % (m, n): n for m in options.modelList for n in (1, O.numThreads)}
+		options.verletOf = {name: verlets[0] for name in options.threadsOf}
+		options.modelList = list(options.threadsOf)
 	return options
 
 
+def setThreads(count):
+	"""Number of threads of the OpenMP loops started from this (Python's) thread from now on: YADE's and the plugin's."""
+	import ctypes
+	ctypes.CDLL('libgomp.so.1').omp_set_num_threads(count)
+
+
 def baseModel(name):
-	"""The particle model of a run's name (se, ms5, sph; runs at several verlet distances are named model@value)."""
+	"""The particle model of a run's name (se, ms5, sph; runs at several verlet distances are named model@value, at
+	several thread counts model@jN)."""
 	return name.split('@')[0]
 
 
@@ -166,9 +188,10 @@ def seFunctor():
 	return O.engines[2].geomDispatcher.functors[0]
 
 
-def timedWindow(options):
-	"""Run one window; return its figures."""
+def timedWindow(options, threads):
+	"""Run one window on `threads` OpenMP threads; return its figures."""
 	steps = int(math.ceil(options.window / O.dt))
+	setThreads(threads)
 	O.timingEnabled = True
 	for e in O.engines:
 		e.execTime, e.execCount = 0, 0
@@ -178,6 +201,7 @@ def timedWindow(options):
 	for _ in range(steps):  # O.run(n, True) would add the polling period of O.wait() (tens of ms)
 		O.step()
 	wall = time.perf_counter() - start
+	setThreads(O.numThreads)
 	contacts = 0.5 * (contactsBefore + realContacts())
 	engineTimes = {type(e).__name__: e.execTime * 1e-9 for e in O.engines}
 	O.timingEnabled = False
@@ -211,7 +235,7 @@ def runSize(count, options, scenes):
 	for rep in range(options.repeats):
 		for model in options.modelList:  # A B A B
 			O.switchToScene(scenes[model])
-			models[model]['windows'].append(timedWindow(options))
+			models[model]['windows'].append(timedWindow(options, options.threadsOf.get(model, O.numThreads)))
 		print(
 		        "    window %d/%d: %s" % (
 		                rep + 1, options.repeats, '  '.join(
@@ -231,7 +255,7 @@ def runSize(count, options, scenes):
 		        'particles': data['particles'],
 		        'bodies': data['bodies'],
 		        'timeStep': data['dt'],
-		        'threads': O.numThreads,
+		        'threads': options.threadsOf.get(model, O.numThreads),
 		        'stepsPerWindow': w[0]['steps'],
 		        'msPerStep': 1e3 * perStep,
 		        'msPerStepAll': [1e3 * x['wall'] / x['steps'] for x in w],
@@ -315,59 +339,48 @@ def printTable(result):
 			)
 	print()
 	print("peak resident memory of the process: %.0f MB" % max(r['peakResidentMB'] for rows in result['results'].values() for r in rows.values()))
+	if result['threadSpeedups']:
+		print()
+		print("| N | model | 1 thread, ms/step | N threads, ms/step | threads | speed-up (median of paired windows) | paired ratios |")
+		print("|---|---|---|---|---|---|---|")
+		for t in result['threadSpeedups']:
+			print(
+			        "| %s | %s | %.3f | %.3f | %d | %.2f | %s |" %
+			        (t['size'], t['model'], t['j1'], t['jN'], t['threads'], t['speedup'], ' '.join('%.2f' % r for r in t['pairedRatios']))
+			)
 	print()
 	for t in result['targets']:
 		print("- %-50s %7.2f (need %s): %s" % (t['target'], t['value'], t['need'], 'PASS' if t['pass'] else 'MISS'))
 
 
-def compareThreads(options):
-	"""Run this script under yade -j1 and -j2 (subprocesses, one after the other) and compare them."""
-	import shutil
-	yade = os.environ.get('YADE_EXECUTABLE') or shutil.which('yade') or 'yade'
-	script = os.path.abspath(sys.argv[0]) if sys.argv and sys.argv[0].endswith('.py') else os.path.abspath(__file__)
-	runs = {}
-	for threads in (1, 2):
-		tag = 'threads%d' % threads
-		argv = [a for a in sys.argv[1:] if a != '--compare-threads']
-		command = [yade, '-j%d' % threads, '-n', '-x', script] + argv + ['--tag', tag]
-		print("running: %s" % ' '.join(command), flush=True)
-		subprocess.run(command, check=True)
-		with open(os.path.join(options.out, 'latest-%s.json' % tag)) as handle:
-			runs[threads] = json.load(handle)
-	print()
-	print("| N | model | -j1 ms/step | -j2 ms/step | speed-up |")
-	print("|---|---|---|---|---|")
-	summary = []
-	for size, rows in runs[1]['results'].items():
-		for model, r1 in rows.items():
-			r2 = runs[2]['results'][size][model]
-			speedup = r1['msPerStep'] / r2['msPerStep']
-			summary.append(
+def threadSpeedups(results):
+	"""For --compare-threads runs: per size and model, the medians of model@j1 and model@jN per step and the median of
+	their paired windows' ratios (window k of one against window k of the other)."""
+	out = []
+	for size, rows in results.items():
+		for name, one in rows.items():
+			model, _, variant = name.partition('@')
+			if variant != 'j1':
+				continue
+			many = next(r for n, r in rows.items() if n.startswith(model + '@j') and r['threads'] > 1)
+			ratios = [a / b for a, b in zip(one['msPerStepAll'], many['msPerStepAll'])]
+			out.append(
 			        {
 			                'size': size,
 			                'model': model,
-			                'j1': r1['msPerStep'],
-			                'j2': r2['msPerStep'],
-			                'speedup': speedup,
-			                'threadsRecorded': (runs[1]['threads'], runs[2]['threads'])
+			                'threads': many['threads'],
+			                'j1': one['msPerStep'],
+			                'jN': many['msPerStep'],
+			                'speedup': median(ratios),
+			                'pairedRatios': ratios
 			        }
 			)
-			print("| %s | %s | %.3f | %.3f | %.2f |" % (size, model, r1['msPerStep'], r2['msPerStep'], speedup))
-	for s in summary:
-		if s['model'] == 'se':
-			print("- N=%s: se -j2 >= 1.85x faster than -j1: %.2f: %s" % (s['size'], s['speedup'], 'PASS' if s['speedup'] >= 1.85 else 'MISS'))
-	path = os.path.join(options.out, 'benchmark-%s-threads.json' % datetime.date.today().isoformat())
-	with open(path, 'w') as handle:
-		json.dump({'date': datetime.datetime.now().isoformat(timespec='seconds'), 'machine': machine(), 'summary': summary}, handle, indent=1)
-	print("written %s" % path)
+	return out
 
 
 def main():
 	options = parse()
 	os.makedirs(options.out, exist_ok=True)
-	if options.compare_threads:
-		compareThreads(options)
-		return
 	scenes = {'bed': O.thisScene}
 	results = {}
 	for count in options.sizeList:
@@ -381,7 +394,15 @@ def main():
 	        'options': {k: v for k, v in vars(options).items()},
 	        'results': results
 	}
-	result['targets'] = targets(results)
+	result['threadSpeedups'] = threadSpeedups(results)
+	result['targets'] = targets(results) + [
+	        {
+	                'target': 'N=%s: se on %d threads >= 1.85x faster than on 1 (paired windows)' % (t['size'], t['threads']),
+	                'value': t['speedup'],
+	                'need': '>= 1.85',
+	                'pass': t['speedup'] >= 1.85
+	        } for t in result['threadSpeedups'] if t['model'] == 'se'
+	]
 	printTable(result)
 	name = 'benchmark-%s%s.json' % (datetime.date.today().isoformat(), '-' + options.tag if options.tag else '')
 	for path in (os.path.join(options.out, name), os.path.join(options.out, 'latest%s.json' % ('-' + options.tag if options.tag else ''))):

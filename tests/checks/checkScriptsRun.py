@@ -1,10 +1,11 @@
 # -*- coding: utf-8
 # Every tool script in scripts/ runs on a tiny size and writes what it promises, so that a clean-up that breaks one
 # fails the tests (the scenario scripts packing.py, drum.py and hopper.py run in checkScenario*): the benchmarks
-# (benchmark.py: JSON with the models' figures; bench_contacts.py: JSON with per-contact costs; bench_liggghts.py
-# without LIGGGHTS: JSON with the plugin's figures and the LIGGGHTS deck of the same bed), compare.py on two
-# packing results (table and CSV), multisphere_table.py (the shape-error table), study.py (a smoke study through
-# yade-batch: every job writes result.json, compare.py --study tabulates them, a rerun finds nothing left to do).
+# (benchmark.py: JSON with the models' figures, and under -j2 with --compare-threads the paired 1- and 2-thread
+# figures; bench_contacts.py: JSON with per-contact costs; bench_liggghts.py without LIGGGHTS: JSON with the plugin's
+# figures and the LIGGGHTS deck of the same bed), compare.py on two packing results (table and CSV),
+# multisphere_table.py (the shape-error table), study.py (a smoke study through yade-batch: every job writes
+# result.json, compare.py --study tabulates them, a rerun finds nothing left to do).
 # Each runs in its own process. (jamming.py runs in checkScenarioJamming, bench_mpi.py in tests/mpi/checkMpiDomains.)
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScriptsRun.py
 import glob
@@ -40,6 +41,15 @@ def _scriptsCheck():
 			figures = json.load(handle)
 		print("checkScriptsRun: %s wrote %s (%d top-level entries)" % (script, os.path.basename(written[0]), len(figures)))
 		check(len(figures) > 0, "%s wrote an empty JSON" % script)
+	threads = ['--sizes', '60', '--models', 'se', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '2']
+	_run(['yade', '-j2', '-n', '-x', scenarioScript('benchmark.py'), '--compare-threads'] + threads + ['--out', 'threads'], folder, 'threads')
+	with open(os.path.join(folder, 'threads', 'latest.json')) as handle:
+		speedups = json.load(handle)['threadSpeedups']
+	check(
+	        len(speedups) == 1 and speedups[0]['threads'] == 2 and len(speedups[0]['pairedRatios']) == 2 and speedups[0]['speedup'] > 0,
+	        "benchmark.py --compare-threads: no paired 1 / 2-thread figures in %r" % speedups
+	)
+	print("checkScriptsRun: benchmark.py --compare-threads paired 1 and 2 threads (speed-up %.2f on a tiny bed)" % speedups[0]['speedup'])
 	with open(os.path.join(folder, 'bench_liggghts', 'in.bed')) as handle:
 		deck = handle.read()
 	check(deck.count('create_atoms 2 single') == 30 and deck.count('quat_direct') == 30, "bench_liggghts.py: the deck lacks its 30 particles")
