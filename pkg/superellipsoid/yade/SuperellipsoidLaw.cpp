@@ -4,6 +4,7 @@
 #include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
 #include <pkg/common/Facet.hpp>
+#include <omp.h>
 #include <stdexcept>
 
 namespace yade {
@@ -157,6 +158,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	// Flag first: once set, the rest of the loop skips the shape test (a dynamic_cast per contact).
 	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByBookkeeper(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
 	if (geom.penetrationDepth <= 0) return false;
+	balance.count(interaction->linIx, scene->interactions->size());
 
 	sqmath::ContactParameters params;
 	params.model           = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
@@ -209,6 +211,32 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	return true;
 }
 
+LoopBalanceCounters::LoopBalanceCounters()
+        : perThread(std::max(1, omp_get_max_threads()))
+{
+}
+
+void LoopBalanceCounters::count(int containerIndex, std::size_t interactions)
+{
+	const int  threads = omp_get_num_threads();
+	PerThread& t       = perThread[omp_get_thread_num() % perThread.size()];
+	++t.contacts;
+	t.inFirstPiece += std::size_t(containerIndex) < sqmath::firstPieceSize(interactions, threads);
+	t.threads = threads;
+}
+
+LoopBalanceCounters::Totals LoopBalanceCounters::takeTotals()
+{
+	Totals sum;
+	for (const auto& t : perThread) {
+		sum.contacts += t.contacts;
+		sum.inFirstPiece += t.inFirstPiece;
+		sum.threads = std::max(sum.threads, t.threads);
+	}
+	std::fill(perThread.begin(), perThread.end(), PerThread());
+	return sum;
+}
+
 const PreviousContacts::FacetContact* PreviousContacts::coplanarFacetContact(Body::id_t particle, Body::id_t facet, const Vector3r& normal) const
 {
 	const auto found = facetContacts.find(particle);
@@ -243,6 +271,33 @@ void ContactBookkeeper::action()
 	if (needed) recordContacts(*record);
 	for (auto* law : laws)
 		law->previousContacts = record;
+	bool overloaded = false;
+	for (auto* law : laws) {
+		const auto t = law->balance.takeTotals();
+		overloaded   = sqmath::firstPieceOverloaded(t.inFirstPiece, t.contacts, t.threads, balanceTolerance) || overloaded;
+	}
+	constexpr long stepsBetweenRebalances = 50; // the order drifts over hundreds of steps; a rearrangement touches every interaction
+	if (overloaded && (lastRebalanceIter < 0 || scene->iter - lastRebalanceIter >= stepsBetweenRebalances)) {
+		interleaveInteractions();
+		lastRebalanceIter = scene->iter;
+		++rebalanced;
+	}
+}
+
+void ContactBookkeeper::interleaveInteractions()
+{
+	constexpr std::size_t                blocks    = 64;
+	InteractionContainer&                container = *scene->interactions;
+	const std::lock_guard<std::mutex>    lock(container.drawloopmutex); // the 3D view iterates the container
+	const std::size_t                    n     = container.size();
+	const std::vector<std::size_t>       order = sqmath::interleavedBlockOrder(n, blocks);
+	std::vector<shared_ptr<Interaction>> old(n);
+	for (std::size_t i = 0; i < n; ++i)
+		old[i] = std::move(container[i]);
+	for (std::size_t i = 0; i < n; ++i) {
+		container[i]        = std::move(old[order[i]]);
+		container[i]->linIx = int(i);
+	}
 }
 
 void ContactBookkeeper::recordContacts(PreviousContacts& record) const

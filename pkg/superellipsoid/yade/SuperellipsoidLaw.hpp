@@ -8,6 +8,7 @@
 #include <pkg/dem/FrictPhys.hpp>
 #include <atomic>
 #include <superellipsoid/math/ContactLaw.hpp>
+#include <superellipsoid/math/LoopBalance.hpp>
 #include <unordered_map>
 #include <vector>
 
@@ -99,6 +100,26 @@ private:
 	std::unordered_map<Body::id_t, std::vector<FacetContact>> facetContacts;
 };
 
+// Per-thread counts of the contacts a law met in the last interaction loop, in all and in the first piece of the loop's
+// guided schedule (math/LoopBalance), merged and cleared by ContactBookkeeper; no atomics in the loop.
+class LoopBalanceCounters {
+public:
+	struct Totals {
+		long contacts { 0 }, inFirstPiece { 0 };
+		int  threads { 1 };
+	};
+	LoopBalanceCounters();
+	void   count(int containerIndex, std::size_t interactions); // inside the loop
+	Totals takeTotals();                                        // after it
+
+private:
+	struct alignas(64) PerThread {
+		long contacts { 0 }, inFirstPiece { 0 };
+		int  threads { 1 };
+	};
+	std::vector<PerThread> perThread;
+};
+
 class Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin : public LawFunctor {
 public:
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
@@ -107,7 +128,8 @@ public:
 	shared_ptr<const PreviousContacts> previousContacts;
 	// Whether this loop met a contact that ContactBookkeeper records (a clump member's or a facet's); it reads and clears
 	// it, and skips its pass over the interactions when no law met one.
-	std::atomic<bool> metRecordedContact { false };
+	std::atomic<bool>   metRecordedContact { false };
+	LoopBalanceCounters balance;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
@@ -133,8 +155,10 @@ public:
 
 private:
 	void recordContacts(PreviousContacts& record) const; // the pass over the interactions
-	                                                     // clang-format off
-	YADE_CLASS_BASE_DOC(ContactBookkeeper, GlobalEngine,
+	void interleaveInteractions();
+	long lastRebalanceIter { -1 };
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(ContactBookkeeper, GlobalEngine,
 		"Records, after the :yref:`InteractionLoop`, what the next step's "
 		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin` needs from the other contacts, and hands it over: "
 		"(1) the normal stiffnesses of the contacts that involve clump members summed per pair of bodies (a clump counted as "
@@ -146,8 +170,19 @@ private:
 		"clump member or a facet in the loop, the record is empty and the pass over the interactions is skipped. The record is not saved: in the "
 		"first step after ``O.load`` (or after adding the engine) clump-member contacts are damped as single contacts and "
 		"no facet history is handed over. It also reports, as a RuntimeError from ``O.step()``/``O.run()``, the first error "
-		"that the plugin's functors met inside the interaction loop (where an exception would abort the process).");
-	                                                     // clang-format on
+		"that the plugin's functors met inside the interaction loop (where an exception would abort the process). "
+		"With more than one thread it also keeps the interaction loop balanced (see balanceTolerance).",
+		((Real, balanceTolerance, 0.02, Attr::noSave, "With N > 1 threads, YADE's interaction loop (a guided OpenMP schedule) gives its first 1/N of the "
+		"interactions to one thread in one piece; the container keeps old interactions, mostly contacts, at its front and appends new, "
+		"mostly potential ones at its end, so that piece can hold far more than 1/N of the contacts while the other threads wait. When "
+		"it held more than 1/N + balanceTolerance of the contacts the plugin's law met (and at least 200 of them), the container's "
+		"order is rearranged in 64 blocks taken alternately from its front and back (at most every 50 steps): the order of "
+		"interactions inside a block, and so memory locality, is kept, and forces are only summed in another order (round-off). "
+		"Never with one thread, where the order stays YADE's; negative (or NaN): never. Not saved (scenes saved before it existed "
+		"still load): ``O.load`` restores the default [-]."))
+		((long, rebalanced, 0, Attr::readonly | Attr::noSave, "How many times the interaction container was rearranged for balance (see balanceTolerance)."))
+	);
+	// clang-format on
 };
 REGISTER_SERIALIZABLE(ContactBookkeeper);
 
