@@ -48,7 +48,8 @@ model@j1 and model@jN, each in its own scene; a window of model@j1 runs every Op
 one thread (``omp_set_num_threads``), one of model@jN on N. The windows alternate, so each 1-thread window has an
 N-thread window timed next to it, and the speed-up is the median of the paired windows' ratios: on a host whose speed
 drifts from minute to minute, -j1 and -j2 processes run one after the other compare different minutes. (The 1-thread
-windows still sum YADE's N per-thread force arrays: a few microseconds per step.)
+windows still sum YADE's N per-thread force arrays: a few microseconds per step.) ``--balance-tolerance`` sets
+:yref:`ContactBookkeeper.balanceTolerance` (negative: the interaction container keeps YADE's order, to compare).
 """
 import argparse
 import datetime
@@ -82,6 +83,12 @@ def parse():
 	parser.add_argument('--seed', type=int, default=1)
 	parser.add_argument('--out', default='out')
 	parser.add_argument('--tag', default='', help="suffix of the JSON file name")
+	parser.add_argument(
+	        '--balance-tolerance',
+	        type=float,
+	        default=0.02,
+	        help="ContactBookkeeper.balanceTolerance of every model (negative: never rearrange the interactions); default %(default)s"
+	)
 	parser.add_argument(
 	        '--body-order',
 	        choices=('sweep', 'layers'),
@@ -168,6 +175,7 @@ def buildFlow(name, poses, width, options, half):
 	        restitution=0.5,
 	        verletDist=None if options.verletOf[name] is None else -options.verletOf[name]
 	)
+	next(e for e in O.engines if type(e).__name__ == 'ContactBookkeeper').balanceTolerance = options.balance_tolerance
 	O.dt = criticalTimeStep()
 	O.run(int(math.ceil(options.pre_time / O.dt)), True)
 	interactionBytes, real = residentBytes() - withBodies, realContacts()
