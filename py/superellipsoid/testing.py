@@ -5,6 +5,7 @@ checkList.py) defines in the namespace of the checks, when it exists; otherwise 
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -57,17 +58,34 @@ def scenarioScript(name):
 def runLogged(command, folder, name, environment=None, timeout=900):
 	"""Run a command in `folder` (one OpenMP thread, `environment` added), its output into folder/name.log; return
 	(exit status, output)."""
+	env = dict(os.environ, OMP_NUM_THREADS='1')
+	env.update(environment or {})
 	with open(os.path.join(folder, name + '.log'), 'w') as log:
-		status = subprocess.call(
-		        command,
-		        stdout=log,
-		        stderr=subprocess.STDOUT,
-		        cwd=folder,
-		        env=dict(os.environ, OMP_NUM_THREADS='1', **(environment or {})),
-		        timeout=timeout
-		)
+		status = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=folder, env=env, timeout=timeout)
 	with open(os.path.join(folder, name + '.log'), encoding='utf-8', errors='replace') as log:
 		return status, log.read()
+
+
+def runYadeJson(script, threads, folder, name, timeout=900):
+	"""Run `script` (Python source that writes its results as JSON into the file named OUTPUT) in a fresh ``yade -jN``
+	process in `folder`, N = `threads`; return the results. Raises YadeCheckError when yade fails or writes nothing."""
+	yade = shutil.which('yade') or (sys.argv[0] if os.path.basename(sys.argv[0]).startswith('yade') else None)
+	check(yade is not None, "cannot find the yade launcher (shutil.which('yade'))")
+	output, path = os.path.join(folder, name + '.json'), os.path.join(folder, name + '.py')
+	with open(path, 'w') as f:
+		f.write('OUTPUT = %r\n' % output + script)
+	status, log = runLogged([yade, '-j%d' % threads, '-n', '-x', path], folder, name, {'OMP_NUM_THREADS': str(threads)}, timeout)
+	check(status == 0 and os.path.exists(output), "yade -j%d failed (exit %s):\n%s" % (threads, status, log[-3000:]))
+	with open(output) as f:
+		return json.load(f)
+
+
+def poseDeparture(positionsA, orientationsA, positionsB, orientationsB):
+	"""Largest differences between two runs' bodies: (max |dx| over position components, max |dq| over quaternion
+	components, q and -q being the same rotation)."""
+	dx = max(abs(a - b) for p, q in zip(positionsA, positionsB) for a, b in zip(p, q))
+	dq = max(min(max(abs(a - b) for a, b in zip(p, q)), max(abs(a + b) for a, b in zip(p, q))) for p, q in zip(orientationsA, orientationsB))
+	return dx, dq
 
 
 def _startScenario(script, arguments, folder, name, environment):

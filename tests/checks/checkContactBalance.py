@@ -13,15 +13,11 @@
 # (omp_set_num_threads(1) in the same process) nothing is rearranged, whatever the tolerance.
 O.reset()
 
-from superellipsoid.testing import check
+from superellipsoid.testing import check, poseDeparture, runYadeJson
 
 
 def _balanceCheck():
-	import json
-	import os
 	import shutil
-	import subprocess
-	import sys
 	import tempfile
 
 	script = r'''
@@ -73,25 +69,11 @@ out['oneThreadRebalanced'] = O.engines[3].rebalanced - before
 with open(OUTPUT, 'w') as f:
 	json.dump(out, f)
 '''
-	yade = shutil.which('yade') or (sys.argv[0] if os.path.basename(sys.argv[0]).startswith('yade') else None)
-	check(yade is not None, "cannot find the yade launcher (shutil.which('yade'))")
 	tmp = tempfile.mkdtemp(prefix='checkContactBalance')
 	try:
-		output = os.path.join(tmp, 'balance.json')
-		path = os.path.join(tmp, 'balance.py')
-		with open(path, 'w') as f:
-			f.write('OUTPUT = %r\n' % output + script)
-		env = dict(os.environ, OMP_NUM_THREADS='2')  # YADE_PREFIX, PYTHONPATH, HOME pass through
-		proc = subprocess.run([yade, '-j2', '-n', '-x', path], env=env, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=900)
-		check(
-		        proc.returncode == 0 and os.path.exists(output),
-		        "yade -j2 failed (exit %d):\n%s" % (proc.returncode, proc.stdout.decode(errors='replace')[-3000:])
-		)
-		with open(output) as f:
-			r = json.load(f)
+		r = runYadeJson(script, 2, tmp, 'balance')
 		kept, moved = r['-1'], r['0']
-		dx = max(abs(a - b) for p, q in zip(kept['pos'], moved['pos']) for a, b in zip(p, q))
-		dq = max(min(max(abs(a - b) for a, b in zip(p, q)), max(abs(a + b) for a, b in zip(p, q))) for p, q in zip(kept['ori'], moved['ori']))
+		dx, dq = poseDeparture(kept['pos'], kept['ori'], moved['pos'], moved['ori'])
 		print(
 		        "checkContactBalance: %s threads, 324 super-ellipsoids on a wall, 2400 steps: rearranged %d times (never: %d), %d / %d contacts at the end, "
 		        "max |dx| = %.3g m (%.3g of the smallest half-length), max |dq| = %.3g; with one thread rearranged %d times" % (

@@ -8,15 +8,11 @@
 # failure, and the -j2 run must really use 2 threads.
 O.reset()
 
-from superellipsoid.testing import check
+from superellipsoid.testing import check, poseDeparture, runYadeJson
 
 
 def _seThreadsCheck():
-	import json
-	import os
 	import shutil
-	import subprocess
-	import sys
 	import tempfile
 
 	script = r'''
@@ -64,32 +60,11 @@ out = {
 with open(OUTPUT, 'w') as f:
 	json.dump(out, f)
 '''
-	yade = shutil.which('yade') or (sys.argv[0] if os.path.basename(sys.argv[0]).startswith('yade') else None)
-	check(yade is not None, "cannot find the yade launcher (shutil.which('yade'))")
 	tmp = tempfile.mkdtemp(prefix='checkContactThreads')
 	try:
-		results = {}
-		for threads in (1, 2):
-			output = os.path.join(tmp, 'j%d.json' % threads)
-			path = os.path.join(tmp, 'pile%d.py' % threads)
-			with open(path, 'w') as f:
-				f.write('OUTPUT = %r\n' % output + script)
-			env = dict(os.environ)  # YADE_PREFIX, PYTHONPATH, HOME pass through
-			env['OMP_NUM_THREADS'] = str(threads)
-			proc = subprocess.run(
-			        [yade, '-j%d' % threads, '-n', '-x', path], env=env, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600
-			)
-			check(
-			        proc.returncode == 0 and os.path.exists(output),
-			        "yade -j%d failed (exit %d):\n%s" % (threads, proc.returncode, proc.stdout.decode(errors='replace')[-3000:])
-			)
-			with open(output) as f:
-				results[threads] = json.load(f)
-		r1, r2 = results[1], results[2]
+		r1, r2 = (runYadeJson(script, threads, tmp, 'pile%d' % threads, timeout=600) for threads in (1, 2))
 		size = r1['minSize']
-		dx = max(abs(a - b) for p, q in zip(r1['pos'], r2['pos']) for a, b in zip(p, q))
-		# q and -q are the same rotation
-		dq = max(min(max(abs(a - b) for a, b in zip(p, q)), max(abs(a + b) for a, b in zip(p, q))) for p, q in zip(r1['ori'], r2['ori']))
+		dx, dq = poseDeparture(r1['pos'], r1['ori'], r2['pos'], r2['ori'])
 		dv = max(abs(a - b) for p, q in zip(r1['vel'], r2['vel']) for a, b in zip(p, q))
 		print(
 		        "checkContactThreads: -j1 vs -j2 (%s / %s threads), 30 super-ellipsoids, 6 clumps, 4 spheres, 3000 steps, %d / %d contacts at the end (%d clump-member contacts in 30 samples): max |dx| = %.3g m (%.3g of the smallest half-length), "
