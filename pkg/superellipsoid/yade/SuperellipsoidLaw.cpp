@@ -258,6 +258,18 @@ namespace {
 						laws.push_back(ours);
 		return laws;
 	}
+
+	// Whether the last interaction loop gave one thread too many of the laws' contacts in its first piece (their counts
+	// read and cleared).
+	bool firstPieceOverloaded(const std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>& laws, Real tolerance)
+	{
+		bool overloaded = false;
+		for (auto* law : laws) {
+			const auto t = law->balance.takeTotals();
+			overloaded   = sqmath::firstPieceOverloaded(t.inFirstPiece, t.contacts, t.threads, tolerance) || overloaded;
+		}
+		return overloaded;
+	}
 }
 
 void ContactBookkeeper::action()
@@ -271,13 +283,10 @@ void ContactBookkeeper::action()
 	if (needed) recordContacts(*record);
 	for (auto* law : laws)
 		law->previousContacts = record;
-	bool overloaded = false;
-	for (auto* law : laws) {
-		const auto t = law->balance.takeTotals();
-		overloaded   = sqmath::firstPieceOverloaded(t.inFirstPiece, t.contacts, t.threads, balanceTolerance) || overloaded;
-	}
-	constexpr long stepsBetweenRebalances = 50; // the order drifts over hundreds of steps; a rearrangement touches every interaction
-	if (overloaded && (lastRebalanceIter < 0 || scene->iter - lastRebalanceIter >= stepsBetweenRebalances)) {
+	const bool overloaded = firstPieceOverloaded(laws, balanceTolerance); // every step: it clears the counts
+	// The order drifts over hundreds of steps, and a rearrangement touches every interaction: at most every 50 steps.
+	const bool due = lastRebalanceIter < 0 || scene->iter < lastRebalanceIter /* time reset */ || scene->iter - lastRebalanceIter >= 50;
+	if (overloaded && due) {
 		interleaveInteractions();
 		lastRebalanceIter = scene->iter;
 		++rebalanced;
