@@ -35,7 +35,8 @@ the same alternation, named model@value).
 Figures per model and size (steps run by O.step() in a loop, timed by time.perf_counter): wall time per step, per simulated second, per particle-step and per contact-step (real
 interactions, walls included; for ms the member-sphere contacts), contacts per particle, the share of the collider,
 InteractionLoop and NewtonIntegrator (O.timingEnabled), Newton iterations (per pair of solves) and failures for se,
-ratios to se; machine (lscpu), date, yade's thread count, command. JSON: ``<out>/benchmark-<date>[-jN].json``;
+ratios to se, how often ContactBookkeeper rearranged the interactions for the threads' balance (by the end of the
+last window); machine (lscpu), date, yade's thread count, command. JSON: ``<out>/benchmark-<date>[-jN].json``;
 a markdown table on stdout. Memory (Linux /proc/self/statm, resident): bytes per particle added by building the bodies,
 and bytes per real contact and per interaction (potential pairs too) added by the interactions the pre-flow creates
 (a scene built after another may reuse freed memory: run one model and size per process for exact figures); the
@@ -175,7 +176,7 @@ def buildFlow(name, poses, width, options, half):
 	        restitution=0.5,
 	        verletDist=None if options.verletOf[name] is None else -options.verletOf[name]
 	)
-	next(e for e in O.engines if type(e).__name__ == 'ContactBookkeeper').balanceTolerance = options.balance_tolerance
+	bookkeeper().balanceTolerance = options.balance_tolerance
 	O.dt = criticalTimeStep()
 	O.run(int(math.ceil(options.pre_time / O.dt)), True)
 	interactionBytes, real = residentBytes() - withBodies, realContacts()
@@ -190,6 +191,10 @@ def buildFlow(name, poses, width, options, half):
 
 def realContacts():
 	return sum(1 for I in O.interactions if I.isReal)
+
+
+def bookkeeper():
+	return next(e for e in O.engines if type(e).__name__ == 'ContactBookkeeper')
 
 
 def seFunctor():
@@ -214,7 +219,14 @@ def timedWindow(options, threads):
 	engineTimes = {type(e).__name__: e.execTime * 1e-9 for e in O.engines}
 	O.timingEnabled = False
 	stats = seFunctor().stats()
-	return {'steps': steps, 'wall': wall, 'contacts': contacts, 'engines': engineTimes, 'newton': {k: stats[k] for k in stats.keys()}}
+	return {
+	        'steps': steps,
+	        'wall': wall,
+	        'contacts': contacts,
+	        'engines': engineTimes,
+	        'newton': {k: stats[k] for k in stats.keys()},
+	        'rebalanced': bookkeeper().rebalanced
+	}
 
 
 def runSize(count, options, scenes):
@@ -274,6 +286,7 @@ def runSize(count, options, scenes):
 		        'contactsPerParticle': contacts / data['particles'],
 		        'engineShare': {k: median([x['engines'][k] / x['wall'] for x in w]) for k in w[0]['engines']},
 		        'peakResidentMB': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+		        'rebalancedByTheEnd': w[-1]['rebalanced'],
 		}
 		row.update(data['memory'])
 		if baseModel(model) == 'se':
