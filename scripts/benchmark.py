@@ -87,8 +87,8 @@ def parse():
 	parser.add_argument(
 	        '--balance-tolerance',
 	        type=float,
-	        default=0.02,
-	        help="ContactBookkeeper.balanceTolerance of every model (negative: never rearrange the interactions); default %(default)s"
+	        help="ContactBookkeeper.balanceTolerance of every model (negative: never rearrange the interactions); default: the "
+	        "bookkeeper's own"
 	)
 	parser.add_argument(
 	        '--body-order',
@@ -176,7 +176,8 @@ def buildFlow(name, poses, width, options, half):
 	        restitution=0.5,
 	        verletDist=None if options.verletOf[name] is None else -options.verletOf[name]
 	)
-	bookkeeper().balanceTolerance = options.balance_tolerance
+	if options.balance_tolerance is not None:
+		bookkeeper().balanceTolerance = options.balance_tolerance
 	O.dt = criticalTimeStep()
 	O.run(int(math.ceil(options.pre_time / O.dt)), True)
 	interactionBytes, real = residentBytes() - withBodies, realContacts()
@@ -302,8 +303,15 @@ def runSize(count, options, scenes):
 	return rows
 
 
-def targets(results):
-	out = []
+def targets(results, speedups):
+	out = [
+	        {
+	                'target': 'N=%s: se on %d threads >= 1.85x faster than on 1 (paired windows)' % (t['size'], t['threads']),
+	                'value': t['speedup'],
+	                'need': '>= 1.85',
+	                'pass': t['speedup'] >= 1.85
+	        } for t in speedups if t['model'] == 'se'
+	]
 	for size, rows in results.items():
 		se = rows.get('se')
 		if not se:
@@ -416,14 +424,7 @@ def main():
 	        'results': results
 	}
 	result['threadSpeedups'] = threadSpeedups(results)
-	result['targets'] = targets(results) + [
-	        {
-	                'target': 'N=%s: se on %d threads >= 1.85x faster than on 1 (paired windows)' % (t['size'], t['threads']),
-	                'value': t['speedup'],
-	                'need': '>= 1.85',
-	                'pass': t['speedup'] >= 1.85
-	        } for t in result['threadSpeedups'] if t['model'] == 'se'
-	]
+	result['targets'] = targets(results, result['threadSpeedups'])
 	printTable(result)
 	name = 'benchmark-%s%s.json' % (datetime.date.today().isoformat(), '-' + options.tag if options.tag else '')
 	for path in (os.path.join(options.out, name), os.path.join(options.out, 'latest%s.json' % ('-' + options.tag if options.tag else ''))):
