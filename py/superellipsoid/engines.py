@@ -9,7 +9,7 @@ from yade.wrapper import (
         Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
         Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom, InteractionLoop,
         Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, NewtonIntegrator, Sphere, Superellipsoid,
-        SuperellipsoidCollider
+        SuperellipsoidCollider, SuperellipsoidIntegrator
 )
 
 
@@ -97,7 +97,7 @@ def engines(
 	                label='superellipsoidLoop'
 	        ),
 	        ContactBookkeeper(),
-	        NewtonIntegrator(gravity=gravity, damping=damping),
+	        SuperellipsoidIntegrator(gravity=gravity, damping=damping),
 	]
 
 

@@ -304,3 +304,28 @@ TEST(EllipticalHertz, DegenerateInputNeverGivesNaN)
 }
 
 } // namespace
+
+TEST(Hertz, ForceExponentIsTheLogDerivativeOfTheForce)
+{
+	// F ~ sqrt(forceRadius(depth)) depth^1.5: d ln F / d ln depth by central differences against forceExponent, for
+	// curved surfaces (1.5), two flat faces (1) and one flat direction (in between), also across the table's pieces.
+	struct Case {
+		double k1, k2, width1, width2, depth;
+	};
+	const double inf = std::numeric_limits<double>::infinity();
+	const Case   cases[] = { { 100, 250, inf, inf, 1e-5 }, { 0, 0, 0.01, 0.02, 1e-5 }, { 0, 250, 0.01, inf, 1e-5 }, { 300, 0, inf, 0.005, 2e-6 },
+                             { 1e-3, 40, 0.004, 0.02, 3e-6 }, { 0, 5e3, 0.02, inf, 1e-4 } };
+	for (const Case& c : cases) {
+		auto logForce = [&](double depth) {
+			return 0.5 * std::log(ellipticalHertz(c.k1, c.k2, depth, c.width1, c.width2).forceRadius) + 1.5 * std::log(depth);
+		};
+		const double h       = 1e-5;
+		const double numeric = (logForce(c.depth * (1 + h)) - logForce(c.depth * (1 - h))) / (std::log1p(h) - std::log1p(-h));
+		const double exact   = ellipticalHertz(c.k1, c.k2, c.depth, c.width1, c.width2).forceExponent;
+		EXPECT_NEAR(exact, numeric, 1e-6) << c.k1 << " " << c.k2 << " " << c.width1 << " " << c.width2 << " " << c.depth;
+		EXPECT_GE(exact, 1 - 1e-12);
+		EXPECT_LE(exact, 1.5 + 1e-12);
+	}
+	EXPECT_EQ(ellipticalHertz(100, 250, 1e-5, inf, inf).forceExponent, 1.5);
+	EXPECT_NEAR(ellipticalHertz(0, 0, 1e-5, 0.01, 0.02).forceExponent, 1.0, 1e-12);
+}

@@ -1,5 +1,6 @@
 // Unit tests of the contact force law against closed forms: Hertz-Mindlin stiffnesses, the restitution that the
-// damping ratios give when a collision is integrated, and parallel dashpots that add up to one of the group's stiffness.
+// damping ratios give when a collision is integrated, parallel dashpots that add up to one of the group's stiffness,
+// and the energy consistency of the springs (conservation over loading cycles whose stiffness changes).
 #include "ContactLaw.hpp"
 
 #include <gtest/gtest.h>
@@ -99,10 +100,10 @@ TEST(Law, ParallelContactsShareOneDashpot)
 		EXPECT_NEAR(restitutionOf(linear, n, 1e-7), alone, 2e-3) << n << " contacts";
 	// the same law told nothing about the others: overdamped
 	ContactKinematics k = approaching(1e-4, 1);
-	ContactHistory    h;
-	const double      unshared = contactForces(linear, k, h).normalForce.z();
+	ContactHistory    alone1, alone2;
+	const double      unshared = contactForces(linear, k, alone1).normalForce.z();
 	k.parallelStiffness        = 4e4;
-	const double shared        = contactForces(linear, k, h).normalForce.z();
+	const double shared        = contactForces(linear, k, alone2).normalForce.z();
 	EXPECT_GT(unshared, shared); // less dashpot force with its share of the mass
 	const double elastic = 1e4 * 1e-4, dashpot = unshared - elastic;
 	EXPECT_NEAR(shared - elastic, dashpot / std::sqrt(5.0), 1e-12);
@@ -122,4 +123,72 @@ TEST(Law, ZeroStiffnessGivesNoForceAndNoNaN)
 		EXPECT_TRUE(f.normalForce.allFinite() && f.shearForce.allFinite()) << parallel;
 		EXPECT_EQ(f.normalForce.norm(), 0);
 	}
+}
+
+namespace {
+
+// One step of an elastic frictionless contact whose overlap changes by `increment` over the step (relative normal
+// velocity -increment / dt), at a geometry of Hertz radius `radius`; returns the elastic normal force.
+double springStep(const ContactParameters& p, ContactHistory& h, double depth, double increment, double radius)
+{
+	ContactKinematics k = approaching(depth, increment / 1e-6);
+	k.hertzRadius       = radius;
+	return contactForces(p, k, h).normalForce.z();
+}
+
+} // namespace
+
+TEST(Law, NormalSpringFollowsTheRelativeNormalVelocity)
+{
+	// a contact of constant radius: the elastic overlap is the sum of the increments, the force Hertz's of it
+	const ContactParameters p = hertz(1);
+	ContactHistory          h;
+	double                  depth = 2e-6, force = springStep(p, h, depth, 0, 0.01);
+	for (int i = 0; i < 50; ++i) {
+		depth += 1e-6;
+		force = springStep(p, h, depth + 3e-7 /* the geometry may say otherwise */, 1e-6, 0.01);
+	}
+	EXPECT_NEAR(h.normal.overlap, depth, 1e-18);
+	EXPECT_NEAR(force, 4.0 / 3.0 * 5e6 * std::sqrt(0.01) * std::pow(depth, 1.5), 1e-12 * force);
+	EXPECT_NEAR(h.normal.energy(), 0.4 * force * depth, 1e-15);
+}
+
+TEST(Law, ANewRadiusKeepsTheStoredEnergy)
+{
+	const ContactParameters p = hertz(1);
+	ContactHistory          h;
+	springStep(p, h, 5e-5, 0, 0.01);
+	const double before = h.normal.energy(), forceBefore = h.normal.force();
+	const double force  = springStep(p, h, 5e-5, 0, 0.04); // the contact point moved to a flatter part
+	EXPECT_NEAR(h.normal.energy(), before, 1e-14 * before);
+	EXPECT_NEAR(force / forceBefore, std::pow(4.0, 0.2), 1e-12); // F ~ R^(1/2) delta^(3/2) at U ~ R^(1/2) delta^(5/2)
+}
+
+TEST(Law, LoadingCycleWithMovingRadiiDoesNoNetWork)
+{
+	// Load and unload along a path whose Hertz radius changes with the overlap history (a contact point moving over a
+	// surface of varying curvature), until the spring is released: the work done on the bodies, -integral F d(delta)
+	// (trapezoidal), vanishes over the cycle. A force computed from the depth and the radius of the moment (the former
+	// law) does net work on the same path.
+	const ContactParameters p = hertz(1);
+	ContactHistory          h;
+	const int               n = 2000;
+	const double            step = 5e-8; // overlap increment per step [m]
+	auto                    radiusAt = [&](int i) { return 0.01 * (1 + 0.8 * std::sin(3.0 * i / n)); }; // differs on the way out
+	double                  depth = step, work = 0, formerWork = 0;
+	double                  force = springStep(p, h, depth, 0, radiusAt(0)), former = force;
+	for (int i = 1; h.normal.overlap > 0; ++i) {
+		ASSERT_LT(i, 4 * n) << "the spring is never released";
+		const double increment = i < n ? step : -step;
+		depth += increment;
+		const double next     = springStep(p, h, depth, increment, radiusAt(i));
+		const double nextPast = 4.0 / 3.0 * 5e6 * std::sqrt(radiusAt(i)) * std::pow(std::max(depth, 0.0), 1.5);
+		work -= 0.5 * (force + next) * increment;
+		formerWork -= 0.5 * (former + nextPast) * increment;
+		force  = next;
+		former = nextPast;
+	}
+	const double peak = 0.4 * 4.0 / 3.0 * 5e6 * std::sqrt(0.01) * std::pow(n * step, 2.5); // energy at the peak, order of
+	EXPECT_LT(std::abs(work), 1e-3 * peak) << "net work " << work << " for a peak energy of about " << peak;
+	EXPECT_GT(std::abs(formerWork), 20 * std::abs(work)) << "the path does not test what it should";
 }

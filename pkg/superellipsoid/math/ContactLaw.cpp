@@ -48,67 +48,142 @@ double effectiveShear(double E1, double nu1, double E2, double nu2)
 }
 
 namespace {
-	struct Stiffness {
-		double normalForce; // elastic normal force magnitude [N]
-		double kn;          // tangent normal stiffness [N/m]
-		double ks;          // shear stiffness [N/m]
-	};
-
-	Stiffness elasticStiffness(const ContactParameters& p, const ContactKinematics& k)
+	// x^exponent for x > 0, without a call to pow for Hertz's and the linear exponent.
+	double power(double x, double exponent)
 	{
-		if (p.model == NormalModel::linear) return { p.normalStiffness * k.depth, p.normalStiffness, p.shearStiffness };
-		// Hertz: F = 4/3 E* sqrt(R*) delta^1.5 (elliptical contacts through R*), kn = dF/ddelta; Mindlin: ks = 8 G* sqrt(a b)
-		const double forceScale = std::sqrt(k.hertzRadius * k.depth);
-		return { 4.0 / 3.0 * p.effectiveYoung * forceScale * k.depth,
-			 2 * p.effectiveYoung * forceScale,
-			 8 * p.effectiveShear * std::sqrt(k.contactRadius * k.depth) };
+		if (exponent == 1.5) return x * std::sqrt(x);
+		if (exponent == 1) return x;
+		if (exponent == 0.5) return std::sqrt(x);
+		if (exponent == 0) return 1;
+		return std::pow(x, exponent);
+	}
+
+	// The spring the geometry describes at its depth: Hertz's force with the geometry's radius and exponent, fitted as
+	// a power law through the geometric point (the linear law: its stiffness).
+	NormalSpring geometricSpring(const ContactParameters& p, const ContactKinematics& k)
+	{
+		if (p.model == NormalModel::linear) return { k.depth, p.normalStiffness, 1, 0 };
+		const double depthFactor = k.forceExponent == 1.5 || !(k.depth > 0) ? 1 : power(k.depth, 1.5 - k.forceExponent);
+		return { k.depth, 4.0 / 3.0 * p.effectiveYoung * std::sqrt(k.hertzRadius) * depthFactor, k.forceExponent, k.hertzRadius };
+	}
+
+	// Takes the stiffness of `fresh` at the energy the spring holds: its overlap is rescaled, its force changes, and no
+	// work is done.
+	void remakeAtSameEnergy(NormalSpring& spring, const NormalSpring& fresh)
+	{
+		const double energy = spring.energy();
+		spring.coefficient  = fresh.coefficient;
+		spring.exponent     = fresh.exponent;
+		spring.radius       = fresh.radius;
+		if (energy > 0 && spring.coefficient > 0)
+			spring.overlap = power(energy * (spring.exponent + 1) / spring.coefficient, 1 / (spring.exponent + 1));
+	}
+
+	// One step of the normal spring. An exact depth (spheres) is the overlap itself; otherwise the overlap advances by
+	// the relative normal velocity, along the mean of this step's and the previous step's normals (second order).
+	void advanceNormalSpring(const ContactParameters& p, const ContactKinematics& k, NormalSpring& spring)
+	{
+		const NormalSpring fresh = geometricSpring(p, k);
+		if (k.depthIsExact || !(spring.coefficient > 0)) {
+			spring = fresh;
+			return;
+		}
+		const Vec3 meanNormal = k.normal + k.previousNormal; // vanishes when the normal flips
+		const Vec3 along      = meanNormal.squaredNorm() > 1e-12 ? Vec3(meanNormal.normalized()) : k.normal;
+		spring.overlap -= k.relativeVelocity.dot(along) * k.dt;
+		const bool geometryChanged = fresh.radius != spring.radius || fresh.exponent != spring.exponent;
+		if (fresh.coefficient > 0 && geometryChanged) remakeAtSameEnergy(spring, fresh);
+	}
+
+	double springEnergy(const Vec3& force, double stiffness) { return stiffness > 0 ? 0.5 * force.squaredNorm() / stiffness : 0; }
+
+	// A tangential spring (shear force or rolling moment) whose stiffness changed from `before` to `after`: rescaled to the
+	// same stored energy (a change of stiffness does no work); a spring without stiffness left holds nothing. Returns the
+	// energy that was lost that way [J].
+	double restiffen(Vec3& spring, double before, double after)
+	{
+		if (!(before > 0) || after == before) return 0;
+		if (!(after > 0)) {
+			const double lost = springEnergy(spring, before);
+			spring.setZero();
+			return lost;
+		}
+		spring *= std::sqrt(after / before);
+		return 0;
 	}
 
 	// Elastic-plastic spring-dashpot rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at
-	// |M| <= mu_r R* Fn, dashpot 2 eta_r sqrt(I_r kr) while the spring is below its cap. Returns the total moment and
-	// updates the spring part in `spring`.
-	Vec3 rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, Vec3& spring)
+	// |M| <= mu_r R* Fn, dashpot 2 eta_r sqrt(I_r kr) while the spring is below its cap. Returns the total moment; updates
+	// the spring part and its stiffness in `history`, the dissipation in `energy`.
+	Vec3 rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, ContactHistory& history, ContactEnergy& energy)
 	{
 		const Vec3   rolling   = k.relativeAngularVelocity - k.relativeAngularVelocity.dot(k.normal) * k.normal;
 		const double kr        = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.hertzRadius * k.hertzRadius;
 		const double maxMoment = p.rollingFriction * k.hertzRadius * normalForce;
+		Vec3&        spring    = history.rollingMoment;
+		energy.rolling += restiffen(spring, history.rollingStiffness, kr);
+		history.rollingStiffness = kr;
 		spring -= kr * rolling * k.dt;
 		if (spring.norm() > maxMoment) {
+			const Vec3 trial = spring;
 			spring *= maxMoment / spring.norm();
+			energy.rolling += kr > 0 ? spring.dot(trial - spring) / kr : 0;
 			return spring;
 		}
-		return spring - 2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr) * rolling;
+		const double damping = 2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr);
+		energy.rolling += damping * rolling.squaredNorm() * k.dt;
+		return spring - damping * rolling;
 	}
+}
+
+double NormalSpring::force() const { return overlap > 0 ? coefficient * power(overlap, exponent) : 0; }
+double NormalSpring::stiffness() const { return overlap > 0 ? exponent * coefficient * power(overlap, exponent - 1) : 0; }
+double NormalSpring::energy() const { return force() * overlap / (exponent + 1); }
+
+double storedEnergy(const ContactHistory& h)
+{
+	return h.normal.energy() + springEnergy(h.elasticShearForce, h.shearStiffness) + springEnergy(h.rollingMoment, h.rollingStiffness);
 }
 
 ContactForces contactForces(const ContactParameters& p, const ContactKinematics& k, ContactHistory& history)
 {
-	ContactForces   out;
-	const Stiffness s  = elasticStiffness(p, k);
-	const double    vn = k.relativeVelocity.dot(k.normal); // < 0 when approaching
-	const Vec3      vs = k.relativeVelocity - vn * k.normal;
+	ContactForces  out;
+	ContactEnergy& energy = out.energy;
+	NormalSpring&  spring = history.normal;
+	advanceNormalSpring(p, k, spring);
+	const double elasticForce = spring.force(), kn = spring.stiffness();
+	const double vn           = k.relativeVelocity.dot(k.normal); // < 0 when approaching
+	const Vec3   vs           = k.relativeVelocity - vn * k.normal;
 	// Parallel dashpots 2 beta k_i sqrt(m / K) add up to 2 beta sqrt(m K), the damping of the group's stiffness K = sum k_i.
-	const double mass   = k.parallelStiffness > 0 ? k.effectiveMass * s.kn / (s.kn + k.parallelStiffness) : k.effectiveMass;
-	const double cn     = 2 * p.dampingNormal * std::sqrt(mass * s.kn);
-	const double cs     = 2 * p.dampingShear * std::sqrt(mass * s.ks);
-	const double fn     = std::max(0.0, s.normalForce - cn * vn); // no attraction from the dashpot
-	out.normalForce     = fn * k.normal;
-	out.normalStiffness = s.kn;
-	out.shearStiffness  = s.ks;
+	const double mass   = k.parallelStiffness > 0 ? k.effectiveMass * kn / (kn + k.parallelStiffness) : k.effectiveMass;
+	const double cn     = 2 * p.dampingNormal * std::sqrt(mass * kn);
+	const double fn     = std::max(0.0, elasticForce - cn * vn); // no attraction from the dashpot
+	energy.normalDamping = (elasticForce - fn) * vn * k.dt;       // >= 0: the spring's power minus the force's
+	out.normalForce      = fn * k.normal;
+	out.normalStiffness  = kn;
 
-	// Incremental Mindlin no-slip shear with the current stiffness; Coulomb cap on the elastic part, damping while sticking.
-	history.elasticShearForce -= s.ks * vs * k.dt;
+	// Incremental Mindlin no-slip shear; Coulomb cap on the elastic part, damping while sticking.
+	const double ks = p.model == NormalModel::linear ? p.shearStiffness : 8 * p.effectiveShear * std::sqrt(k.contactRadius * std::max(0.0, spring.overlap));
+	out.shearStiffness = ks;
+	Vec3& shear        = history.elasticShearForce;
+	energy.friction += restiffen(shear, history.shearStiffness, ks);
+	history.shearStiffness = ks;
+	shear -= ks * vs * k.dt;
 	const double maxShear = p.friction * fn;
-	if (history.elasticShearForce.norm() > maxShear) {
-		const double norm = history.elasticShearForce.norm();
-		history.elasticShearForce *= (norm > 0 ? maxShear / norm : 0.0);
-		out.shearForce = history.elasticShearForce;
+	const double cs       = 2 * p.dampingShear * std::sqrt(mass * ks);
+	if (shear.norm() > maxShear) {
+		const Vec3 trial = shear;
+		shear *= (shear.norm() > 0 ? maxShear / shear.norm() : 0.0);
+		energy.friction += ks > 0 ? shear.dot(trial - shear) / ks : 0;
+		out.shearForce = shear;
 		out.sliding    = true;
 	} else {
-		out.shearForce = history.elasticShearForce - cs * vs;
+		out.shearForce = shear - cs * vs;
+		energy.shearDamping += cs * vs.squaredNorm() * k.dt;
 	}
 
-	if (p.rollingFriction > 0) out.rollingMoment = rollingMoment(p, k, s.kn, fn, history.rollingMoment);
+	if (p.rollingFriction > 0) out.rollingMoment = rollingMoment(p, k, kn, fn, history, energy);
+	energy.elastic = storedEnergy(history);
 	return out;
 }
 

@@ -40,9 +40,15 @@ struct ContactParameters {
 };
 
 struct ContactKinematics {
-	double depth { 0 };                         // overlap [m], > 0
+	double depth { 0 };                         // geometric overlap [m] (> 0 in contact)
 	Vec3   normal { 0, 0, 1 };                  // unit, body 1 -> body 2
-	double hertzRadius { 0 };                   // equivalent radius R* [m]: normal force 4/3 E* sqrt(R*) depth^1.5, rolling radius
+	Vec3   previousNormal { 0, 0, 1 };          // the normal at the previous step (unit; not used for a new contact)
+	bool   isNew { false };                     // first step of the contact
+	bool   depthIsExact { false };              // the geometric depth is a potential whose gradient is the normal at the
+	                                            // contact point (spheres, analytic): the elastic overlap is the depth itself
+	double hertzRadius { 0 };                   // equivalent radius R* [m] at the geometric depth: F = 4/3 E* sqrt(R*) depth^1.5,
+	                                            // rolling radius; 0: not computed this step (the spring keeps its own)
+	double forceExponent { 1.5 };               // d ln F / d ln depth of the geometry's force law (1.5; 1 between flat faces)
 	double contactRadius { 0 };                 // contact ellipse's semi-axes a b = contactRadius depth [m]: shear stiffness 8 G* sqrt(a b)
 	double effectiveMass { 0 };                 // m* [kg]
 	Vec3   relativeVelocity { 0, 0, 0 };        // at the contact point, body 2 - body 1 [m/s]
@@ -53,20 +59,53 @@ struct ContactKinematics {
 	                                            // dashpots act in parallel, this one sees the share kn / (kn + parallel) of the mass
 };
 
-// History carried by the contact between steps (already rotated into the current contact plane by the caller).
+// The elastic normal spring of a contact, F = coefficient overlap^exponent (Hertz: 4/3 E* sqrt(R*) overlap^1.5; flat
+// faces: linear; the linear law: kn overlap), whose stored energy is coefficient overlap^(exponent+1) / (exponent+1).
+// Energy consistency: the overlap advances by the relative normal velocity at the contact point, -v.n dt, so that the
+// spring's energy changes by exactly the work of its force on the bodies whatever the normal and the contact point do;
+// when the geometry's Hertz radius or exponent changes (the contact moved over the surfaces, or a flat face's bound), the
+// spring is remade at the same stored energy (the overlap rescaled), so that no change of stiffness does work.
+struct NormalSpring {
+	double overlap { 0 };     // elastic overlap [m]; <= 0: no force
+	double coefficient { 0 }; // [N / m^exponent]
+	double exponent { 1.5 };  // [-]
+	double radius { 0 };      // the Hertz radius the coefficient was made from [m] (the linear law: 0)
+	double force() const;     // [N]
+	double stiffness() const; // dF / d overlap [N/m]
+	double energy() const;    // [J]
+};
+
+// History carried by the contact between steps (tangential vectors already rotated into the current contact plane by
+// the caller).
 struct ContactHistory {
-	Vec3 elasticShearForce { 0, 0, 0 }; // [N]
-	Vec3 rollingMoment { 0, 0, 0 };     // [N m]
+	Vec3         elasticShearForce { 0, 0, 0 }; // [N]
+	Vec3         rollingMoment { 0, 0, 0 };     // spring part [N m]
+	NormalSpring normal;
+	double       shearStiffness { 0 };   // ks of the previous step [N/m] (0: none yet)
+	double       rollingStiffness { 0 }; // kr of the previous step [N m/rad] (0: none yet)
+};
+
+// What a step of a contact did to the energy [J], for YADE's energy tracker.
+struct ContactEnergy {
+	double elastic { 0 };               // stored in the normal, shear and rolling springs after the step
+	double normalDamping { 0 };         // dissipated by the normal dashpot during the step (>= 0)
+	double shearDamping { 0 };          // by the shear dashpot
+	double friction { 0 };              // by Coulomb sliding
+	double rolling { 0 };               // by the rolling dashpot and the rolling spring's plastic limit
 };
 
 struct ContactForces {
-	Vec3   normalForce { 0, 0, 0 };   // on body 2 [N]
-	Vec3   shearForce { 0, 0, 0 };    // on body 2 [N]
-	Vec3   rollingMoment { 0, 0, 0 }; // on body 2 [N m]
-	double normalStiffness { 0 };     // tangent kn [N/m], for time-step estimates
-	double shearStiffness { 0 };      // ks [N/m]
-	bool   sliding { false };
+	Vec3          normalForce { 0, 0, 0 };   // on body 2 [N]
+	Vec3          shearForce { 0, 0, 0 };    // on body 2 [N]
+	Vec3          rollingMoment { 0, 0, 0 }; // on body 2 [N m]
+	double        normalStiffness { 0 };     // tangent kn [N/m], for time-step estimates
+	double        shearStiffness { 0 };      // ks [N/m]
+	bool          sliding { false };
+	ContactEnergy energy;
 };
+
+// The energy the springs of a contact hold [J] (what is lost when the contact is removed).
+double storedEnergy(const ContactHistory& history);
 
 ContactForces contactForces(const ContactParameters& p, const ContactKinematics& k, ContactHistory& history);
 

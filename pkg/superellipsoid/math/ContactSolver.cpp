@@ -727,8 +727,11 @@ HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& 
 		for (int b = 0; b < 2; ++b)
 			if (bodies[b]->shape) width[i] = std::min(width[i], supportValue(*bodies[b]->shape, local[b] * v));
 	}
-	HertzRadii r    = ellipticalHertz(k[0], k[1], depth, width[0], width[1]);
-	r.forceRadius   = std::max(r.forceRadius, minRadius);
+	HertzRadii r = ellipticalHertz(k[0], k[1], depth, width[0], width[1]);
+	if (r.forceRadius < minRadius) {
+		r.forceRadius   = minRadius;
+		r.forceExponent = 1.5; // a fixed radius: Hertz's exponent
+	}
 	r.contactRadius = std::max(r.contactRadius, minRadius);
 	return r;
 }

@@ -120,9 +120,16 @@ HertzRadii ellipticalHertz(double k1, double k2, double depth, double width1, do
 	const double raw1 = k1, raw2 = k2;
 	k1                        = boundedCurvature(k1, depth, width1);
 	k2                        = boundedCurvature(k2, depth, width2);
-	const bool dependsOnDepth = !(k1 == raw1 && k2 == raw2); // also after a clamp of degenerate input (conservative)
-	if (k1 > k2) std::swap(k1, k2);
-	k1 = std::max(k1, k2 * (1 / maxRatio));
+	bool       bounded1       = k1 != raw1, bounded2 = k2 != raw2; // these grow in proportion to depth
+	const bool dependsOnDepth = bounded1 || bounded2;             // also after a clamp of degenerate input (conservative)
+	if (k1 > k2) {
+		std::swap(k1, k2);
+		std::swap(bounded1, bounded2);
+	}
+	if (k1 < k2 * (1 / maxRatio)) {
+		k1       = k2 * (1 / maxRatio);
+		bounded1 = bounded2; // tied to k2
+	}
 	// No curvature scale (both zero; or so small that 1/k1 would overflow): no contact size, no force.
 	if (!(k1 >= DBL_MIN)) return { 0, 0, 1, dependsOnDepth };
 
@@ -131,14 +138,20 @@ HertzRadii ellipticalHertz(double k1, double k2, double depth, double width1, do
 	const double x       = scaled - segment;
 	const auto&  c       = table().coefficient[segment];
 	double       value[outputs];
+	double       slope = 0; // d forceRadius k1 / dx
 	for (int o = 0; o < outputs; ++o) {
 		double v = c[o][degree];
-		for (int p = degree - 1; p >= 0; --p)
+		for (int p = degree - 1; p >= 0; --p) {
+			if (o == forceOut) slope = slope * x + v;
 			v = v * x + c[o][p];
+		}
 		value[o] = v;
 	}
-	const double inverseK1 = 1 / k1;
-	return { value[forceOut] * inverseK1, value[contactOut] * inverseK1, std::min(value[axisOut], 1.0), dependsOnDepth };
+	// forceRadius = v(L) / k1 with L = ln(k2 / k1): d ln forceRadius / d ln depth = v'/v dL/d ln depth - d ln k1 / d ln depth.
+	const double logSlope   = slope / (segmentWidth * value[forceOut]);
+	const double radiusRate = logSlope * (double(bounded2) - double(bounded1)) - double(bounded1);
+	const double inverseK1  = 1 / k1;
+	return { value[forceOut] * inverseK1, value[contactOut] * inverseK1, std::min(value[axisOut], 1.0), dependsOnDepth, 1.5 + 0.5 * radiusRate };
 }
 
 } // namespace sqmath

@@ -33,6 +33,9 @@
 // error < 1e-11 (2.3e-12 at worst against an independent quadrature, B/A from 1 to 1e12). The circle (B/A = 1) is exact
 // to rounding. Cost ~25-35 ns per call.
 //
+// The local exponent of the force law, d ln F / d ln depth = 1.5 + 1/2 d ln forceRadius / d ln depth, is exact (the
+// table's derivative): a curvature raised by the bound grows in proportion to depth, the others are fixed.
+//
 // Degenerate input is clamped, never NaN (all outputs finite, radii >= 0):
 // - a NaN or negative curvature counts as 0 (flat), +inf as the largest double; a NaN or negative depth as 0;
 // - the bound uses width_i^2: +inf or NaN disables it (the caller passes +inf when it knows the bound cannot act);
@@ -48,6 +51,8 @@ struct HertzRadii {
 	double contactRadius;            // [m]: contact semi-axes a b = contactRadius depth
 	double axisRatio;                // b/a of the contact ellipse, in (0, 1]; the major axis a lies along the smaller curvature
 	bool   dependsOnDepth { false }; // the flat-face bound raised a curvature: the radii change with depth
+	double forceExponent { 1.5 };    // d ln F / d ln depth of F = 4/3 E* sqrt(forceRadius(depth)) depth^1.5 [-]: 1.5 on curved
+	                                 // surfaces, 1 between flat faces (both curvatures bounded), in between when one is
 };
 
 // k1, k2: principal relative curvatures [1/m], in any order; width1, width2: half-widths [m] bounding the contact

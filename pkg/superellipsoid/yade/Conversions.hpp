@@ -8,5 +8,6 @@ namespace yade {
 inline sqmath::Vec3 toMath(const Vector3r& v) { return sqmath::Vec3(v[0], v[1], v[2]); }
 inline Vector3r     toYade(const sqmath::Vec3& v) { return Vector3r(v[0], v[1], v[2]); }
 inline sqmath::Quat toMath(const Quaternionr& q) { return sqmath::Quat(q.w(), q.x(), q.y(), q.z()); }
+inline Quaternionr  toYade(const sqmath::Quat& q) { return Quaternionr(q.w(), q.x(), q.y(), q.z()); }
 
 } // namespace yade

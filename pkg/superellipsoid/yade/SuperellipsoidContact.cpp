@@ -51,6 +51,7 @@ void SuperellipsoidGeom::update(
         const Vector3r&             shiftVelocity2,
         Real                        dt,
         const sqmath::HertzRadii&   radii,
+        bool                        exactDepth,
         bool                        isNew)
 {
 	const Vector3r newNormal          = toYade(contact.normal);
@@ -63,16 +64,22 @@ void SuperellipsoidGeom::update(
 	point1                            = toYade(contact.point1);
 	point2                            = toYade(contact.point2);
 	penetrationDepth                  = contact.depth;
+	const Vector3r previousBranch1    = branch1, previousBranch2 = branch2;
 	branch1                           = contactPoint - s1.pos;
 	branch2                           = contactPoint - (s2.pos + shift2);
 	refR1                             = branch1.norm();
 	refR2                             = branch2.norm();
-	relativeVelocity                  = (s2.vel + shiftVelocity2 + s2.angVel.cross(branch2)) - (s1.vel + s1.angVel.cross(branch1));
+	// The velocities are those of the middle of the step (leapfrog): so are the branches, to second order.
+	const Vector3r middle1            = isNew ? branch1 : Vector3r(0.5 * (branch1 + previousBranch1));
+	const Vector3r middle2            = isNew ? branch2 : Vector3r(0.5 * (branch2 + previousBranch2));
+	relativeVelocity                  = (s2.vel + shiftVelocity2 + s2.angVel.cross(middle2)) - (s1.vel + s1.angVel.cross(middle1));
 	relativeAngularVelocity           = s2.angVel - s1.angVel;
 	const Vector3r tangentialVelocity = relativeVelocity - relativeVelocity.dot(normal) * normal;
 	shearIncrement                    = tangentialVelocity * dt;
 	hertzRadius                       = radii.forceRadius;
 	contactRadius                     = radii.contactRadius;
+	forceExponent                     = radii.forceExponent;
+	depthIsExact                      = exactDepth;
 	iterations                        = contact.iterations;
 }
 
@@ -148,15 +155,16 @@ bool Ig2_Superellipsoid_Base::store(
         const State&                   s2,
         const Vector3r&                shift2,
         const sqmath::HertzRadii&      radii,
+        bool                           depthIsExact,
         bool                           force,
         const shared_ptr<Interaction>& c)
 {
 	if (!contact.overlapping && !c->isReal() && !force) return false;
-	const bool isNew = !c->geom;
-	if (isNew) c->geom = shared_ptr<SuperellipsoidGeom>(new SuperellipsoidGeom);
+	if (!c->geom) c->geom = shared_ptr<SuperellipsoidGeom>(new SuperellipsoidGeom);
+	const bool isNew = !c->isReal(); // a geometry kept for a potential pair holds no contact yet
 	// Body 2's image in a periodic cell moves with the cell's velocity gradient on top of its own velocity.
 	const Vector3r shiftVelocity2 = scene->isPeriodic ? scene->cell->intrShiftVel(c->cellDist) : Vector3r::Zero();
-	static_cast<SuperellipsoidGeom&>(*c->geom).update(contact, s1, s2, shift2, shiftVelocity2, scene->dt, radii, isNew);
+	static_cast<SuperellipsoidGeom&>(*c->geom).update(contact, s1, s2, shift2, shiftVelocity2, scene->dt, radii, depthIsExact, isNew);
 	return true;
 }
 
@@ -246,7 +254,7 @@ namespace {
 				        sizeScale);
 			}
 		}
-		if (!functor.store(contact, s1, s2, shift2, radii, force, c)) {
+		if (!functor.store(contact, s1, s2, shift2, radii, false, force, c)) {
 			// Not touching yet: keep the warm start, and the normal as the next step's candidate separating axis, on
 			// the potential interaction through a geometry without physics.
 			if (!c->geom) c->geom = shared_ptr<SuperellipsoidGeom>(new SuperellipsoidGeom);
@@ -315,7 +323,7 @@ bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
 		contact.point2       = toMath(s2.pos + shift2) - r2 * contact.normal;
 		contact.contactPoint = 0.5 * (contact.point1 + contact.point2);
 		const Real radius    = r1 * r2 / (r1 + r2);
-		return store(contact, s1, s2, shift2, { radius, radius, 1 }, force, c);
+		return store(contact, s1, s2, shift2, { radius, radius, 1 }, true, force, c);
 	});
 }
 
@@ -354,7 +362,7 @@ namespace {
 		                                              sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere),
 		                                              contact,
 		                                              particle.boundingRadius);
-		if (!functor.store(contact, s1, s2, shift2, radii, force, c)) return false;
+		if (!functor.store(contact, s1, s2, shift2, radii, particle.isSphere, force, c)) return false;
 		if (!kept) rememberRadii(c->geom, sqmath::Vec3::Zero(), local, contact.depth > 0 && !radii.dependsOnDepth);
 		return true;
 	}

@@ -21,6 +21,12 @@ public:
 	// history vectors (shear force, rolling moment) are carried along by rotateTangential.
 	Quaternionr tangentRotation { Quaternionr::Identity() };
 	Vector3r    rotateTangential(const Vector3r& v) const;
+	Vector3r    previousNormal() const { return tangentRotation.conjugate() * normal; } // the normal before the last step
+	// Set by the functor every step (not saved): whether penetrationDepth is itself a potential whose gradient is the
+	// normal at the contact point (spheres against spheres and boundaries), and the local exponent of the force law of
+	// hertzRadius (d ln F / d ln depth: 1.5, 1 between flat faces).
+	bool depthIsExact { false };
+	Real forceExponent { 1.5 };
 
 	// Updates the geometry from a solved contact; relative velocities use the true branch vectors.
 	// `shift2` and `shiftVelocity2`: the position and velocity offsets of body 2's periodic image (zero without a cell).
@@ -32,6 +38,7 @@ public:
 	       const Vector3r&             shiftVelocity2,
 	       Real                        dt,
 	       const sqmath::HertzRadii&   radii,
+	       bool                        depthIsExact,
 	       bool                        isNew);
 
 	// clang-format off
@@ -50,7 +57,7 @@ public:
 		((Vector3r, branch1, Vector3r::Zero(), , "Vector from body 1's centre to the contact point [m]."))
 		((Vector3r, branch2, Vector3r::Zero(), , "Vector from body 2's centre to the contact point [m]."))
 		((Vector3r, shearIncrement, Vector3r::Zero(), , "Tangential relative displacement of body 2 with respect to body 1 at the contact point during the last step [m]."))
-		((Vector3r, relativeVelocity, Vector3r::Zero(), , "Velocity of body 2's material point at the contact relative to body 1's [m/s]."))
+		((Vector3r, relativeVelocity, Vector3r::Zero(), , "Velocity of body 2's material point at the contact relative to body 1's [m/s], in the middle of the last step (YADE's velocities are those of the half step: the branch vectors are the mean of the last two steps')."))
 		((Vector3r, relativeAngularVelocity, Vector3r::Zero(), , "Angular velocity of body 2 minus that of body 1 [rad/s]."))
 		((Real, hertzRadius, 0, , "Equivalent Hertz radius R* [m] of the normal force F = 4/3 E* sqrt(R*) depth^1.5, from Hertz's elliptical solution for the principal curvatures of both surfaces at the contact (see :yref:`Ig2_Superellipsoid_Base`)."))
 		((Real, contactRadius, 0, , "Radius [m] such that the contact ellipse's semi-axes give a b = contactRadius * depth (Hertz's elliptical solution); the shear stiffness is 8 G* sqrt(a b)."))
@@ -99,6 +106,7 @@ public:
 	      const State&                   s2,
 	      const Vector3r&                shift2,
 	      const sqmath::HertzRadii&      radii,
+	      bool                           depthIsExact,
 	      bool                           force,
 	      const shared_ptr<Interaction>& c);
 

@@ -3,13 +3,15 @@
 #include "FunctorErrors.hpp"
 #include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
+#include <core/Clump.hpp>
+#include <superellipsoid/math/RigidRotation.hpp>
 #include <pkg/common/Facet.hpp>
 #include <omp.h>
 #include <stdexcept>
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper));
+YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper)(SuperellipsoidIntegrator));
 
 namespace {
 	void requireLinearStiffness(bool linear, Real normalStiffness)
@@ -149,6 +151,51 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 	return functorErrors::guarded("Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin", [&] { return applyForces(ig, ip, interaction); });
 }
 
+namespace {
+	sqmath::ContactParameters parametersOf(const SuperellipsoidPhys& phys)
+	{
+		sqmath::ContactParameters p;
+		p.model           = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
+		p.effectiveYoung  = phys.effectiveYoung;
+		p.effectiveShear  = phys.effectiveShear;
+		p.normalStiffness = phys.linearNormalStiffness;
+		p.shearStiffness  = phys.linearShearStiffness;
+		p.dampingNormal   = phys.dampingNormal;
+		p.dampingShear    = phys.dampingShear;
+		p.friction        = phys.tangensOfFrictionAngle;
+		p.rollingFriction = phys.rollingFriction;
+		p.rollingDamping  = phys.rollingDamping;
+		return p;
+	}
+
+	// The springs' state (tangential vectors rotated into the current contact plane).
+	sqmath::ContactHistory historyOf(const SuperellipsoidPhys& phys, const SuperellipsoidGeom& geom)
+	{
+		sqmath::ContactHistory h;
+		h.elasticShearForce = toMath(geom.rotateTangential(phys.elasticShearForce));
+		h.rollingMoment     = toMath(geom.rotateTangential(phys.rollingMoment));
+		h.normal            = { phys.elasticOverlap, phys.forceCoefficient, phys.forceExponent, phys.stiffnessRadius };
+		h.shearStiffness    = phys.ks;
+		h.rollingStiffness  = phys.rollingStiffness;
+		return h;
+	}
+
+	void keepHistory(SuperellipsoidPhys& phys, const sqmath::ContactHistory& h)
+	{
+		phys.elasticShearForce = toYade(h.elasticShearForce);
+		phys.rollingMoment     = toYade(h.rollingMoment);
+		phys.elasticOverlap    = h.normal.overlap;
+		phys.forceCoefficient  = h.normal.coefficient;
+		phys.forceExponent     = h.normal.exponent;
+		phys.stiffnessRadius   = h.normal.radius;
+		phys.rollingStiffness  = h.rollingStiffness;
+	}
+
+	// Whether the law has not yet made the contact's spring: a new contact, or one of a scene saved before the spring
+	// existed (then made from the geometry).
+	bool springNotMade(const SuperellipsoidPhys& phys) { return !(phys.forceCoefficient > 0); }
+}
+
 bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* interaction)
 {
 	auto&                   geom = static_cast<SuperellipsoidGeom&>(*ig);
@@ -157,49 +204,41 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	const shared_ptr<Body>& b2   = Body::byId(interaction->getId2(), scene);
 	// Flag first: once set, the rest of the loop skips the shape test (a dynamic_cast per contact).
 	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByBookkeeper(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
-	if (geom.penetrationDepth <= 0) return false;
-	balance.count(interaction->linIx, scene->interactions->size());
-
-	sqmath::ContactParameters params;
-	params.model           = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
-	params.effectiveYoung  = phys.effectiveYoung;
-	params.effectiveShear  = phys.effectiveShear;
-	params.normalStiffness = phys.linearNormalStiffness;
-	params.shearStiffness  = phys.linearShearStiffness;
-	params.dampingNormal   = phys.dampingNormal;
-	params.dampingShear    = phys.dampingShear;
-	params.friction        = phys.tangensOfFrictionAngle;
-	params.rollingFriction = phys.rollingFriction;
-	params.rollingDamping  = phys.rollingDamping;
 
 	sqmath::ContactKinematics k;
 	k.depth                          = geom.penetrationDepth;
 	k.normal                         = toMath(geom.normal);
+	k.previousNormal                 = toMath(geom.previousNormal());
+	k.depthIsExact                   = geom.depthIsExact;
 	k.hertzRadius                    = geom.hertzRadius;
+	k.forceExponent                  = geom.forceExponent;
 	k.contactRadius                  = geom.contactRadius;
 	const Body& carrier1             = massCarrier(b1, scene);
 	const Body& carrier2             = massCarrier(b2, scene);
 	k.effectiveMass                  = effectiveMass(carrier1, carrier2);
-	const bool              isNew    = phys.kn == 0;
 	const PreviousContacts* previous = previousContacts && previousContacts->iter == scene->iter ? previousContacts.get() : nullptr;
 	// The other contacts between the same two bodies at the previous step (this one's kn is 0 when it is new).
 	if (previous && (b1->isClumpMember() || b2->isClumpMember()))
 		k.parallelStiffness = std::max(Real(0), previous->stiffnessBetween(carrier1.id, carrier2.id) - phys.kn);
-	if (previous && isNew && dynamic_cast<const Facet*>(b1->shape.get())) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
+	if (previous && springNotMade(phys) && dynamic_cast<const Facet*>(b1->shape.get())) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
 	k.rollingInertia          = phys.rollingFriction > 0 ? rollingInertia(*b1, carrier1, *b2, carrier2, geom) : 0;
 	k.relativeVelocity        = toMath(geom.relativeVelocity);
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
 	k.dt                      = scene->dt;
 
-	sqmath::ContactHistory      history { toMath(geom.rotateTangential(phys.elasticShearForce)), toMath(geom.rotateTangential(phys.rollingMoment)) };
-	const sqmath::ContactForces f = sqmath::contactForces(params, k, history);
-	phys.elasticShearForce        = toYade(history.elasticShearForce);
-	phys.rollingMoment            = toYade(history.rollingMoment);
-	phys.normalForce              = toYade(f.normalForce);
-	phys.shearForce               = toYade(f.shearForce);
-	phys.kn                       = f.normalStiffness;
-	phys.ks                       = f.shearStiffness;
-	phys.sliding                  = f.sliding;
+	sqmath::ContactHistory      history = historyOf(phys, geom);
+	const sqmath::ContactForces f       = sqmath::contactForces(parametersOf(phys), k, history);
+	keepHistory(phys, history);
+	phys.normalForce = toYade(f.normalForce);
+	phys.shearForce  = toYade(f.shearForce);
+	phys.kn          = f.normalStiffness;
+	phys.ks          = f.shearStiffness;
+	phys.sliding     = f.sliding;
+	if (scene->trackEnergy) energy.add(*scene, f.energy); // the tangential springs' energy released at the end included
+	// A contact ends when the bodies part and its normal spring is released (the elastic overlap may outlast the
+	// geometric one by its drift: the force still pushes until the energy is given back).
+	if (geom.penetrationDepth <= 0 && !(phys.elasticOverlap > 0)) return false;
+	balance.count(interaction->linIx, scene->interactions->size());
 
 	// The force on body 2 acts at the contact point; body 1 gets the reaction.
 	const Vector3r force  = phys.normalForce + phys.shearForce;
@@ -209,6 +248,34 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	scene->forces.addForce(b1->id, -force);
 	scene->forces.addTorque(b1->id, -geom.branch1.cross(force) - moment);
 	return true;
+}
+
+namespace {
+	enum EnergyTerm { elasticTerm, normalDampingTerm, shearDampingTerm, frictionTerm, rollingTerm, energyTerms };
+	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip", "shearDampDissip", "plastDissip", "rollDissip" };
+}
+
+void ContactEnergyTracker::lookUpIds(Scene& scene)
+{
+	if (lookedUpAt.load(std::memory_order_acquire) == scene.iter) return;
+#pragma omp critical(superellipsoidEnergyIds)
+	{
+		if (lookedUpAt.load(std::memory_order_relaxed) != scene.iter) {
+			for (int t = 0; t < energyTerms; ++t) {
+				ids[t] = -1;
+				scene.energy->findId(energyNames[t], ids[t], /*reset every step*/ t == elasticTerm);
+			}
+			lookedUpAt.store(scene.iter, std::memory_order_release);
+		}
+	}
+}
+
+void ContactEnergyTracker::add(Scene& scene, const sqmath::ContactEnergy& e)
+{
+	lookUpIds(scene);
+	const Real values[energyTerms] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling };
+	for (int t = 0; t < energyTerms; ++t)
+		if (values[t] != 0 || t == elasticTerm) scene.energy->energies.add(ids[t], values[t]);
 }
 
 LoopBalanceCounters::LoopBalanceCounters()
@@ -322,6 +389,64 @@ void ContactBookkeeper::recordContacts(PreviousContacts& record) const
 			record.addFacetContact(
 			        b2->id, { b1->id, static_cast<const SuperellipsoidGeom&>(*I->geom).normal, phys->elasticShearForce, phys->rollingMoment });
 	}
+}
+
+/* SuperellipsoidIntegrator */
+
+bool SuperellipsoidIntegrator::integratesItsRotation(const Body& b) const
+{
+	if (b.isClumpMember() || !b.isAspherical() || (b.state->blockedDOFs & State::DOF_RXRYRZ) != State::DOF_NONE) return false;
+	if (mask > 0 && !b.maskCompatible(mask)) return false;
+#ifdef YADE_MPI
+	if (scene->subdomain != b.subdomain || b.getIsSubdomain() || b.getIsFluidDomainBbox()) return false;
+#endif
+	return true;
+}
+
+// NewtonIntegrator::updateEnergy takes an aspherical body's rotational energy as 1/2 w.(R^T I R) w, R its orientation
+// (local -> global); it is 1/2 w.(R I R^T) w. The difference goes into the same entry before NewtonIntegrator adds its own.
+void SuperellipsoidIntegrator::correctKineticEnergy()
+{
+	Real error = 0;
+	for (const auto& b : *scene->bodies) {
+		if (!b || b->isClumpMember() || !b->isAspherical() || (mask > 0 && !b->maskCompatible(mask))) continue;
+#ifdef YADE_MPI
+		if (scene->subdomain != b->subdomain || b->getIsSubdomain() || b->getIsFluidDomainBbox()) continue;
+#endif
+		const State& s = *b->state;
+		error += 0.5 * ((s.ori.conjugate() * s.angVel).cwiseAbs2().dot(s.inertia) - (s.ori * s.angVel).cwiseAbs2().dot(s.inertia));
+	}
+	if (error == 0) return;
+	int id = -1;
+	scene->energy->findId(kinSplit ? "kinRot" : "kinetic", id, /*reset every step*/ true);
+	scene->energy->energies.add(id, error);
+}
+
+void SuperellipsoidIntegrator::action()
+{
+	if (scene->trackEnergy) correctKineticEnergy();
+	const bool rotate = symplecticRotation && exactAsphericalRot && !densityScaling;
+	if (rotate) {
+		rotated.clear();
+		for (const auto& b : *scene->bodies)
+			if (b && integratesItsRotation(*b)) rotated.push_back({ b->id, b->state->ori });
+	}
+	NewtonIntegrator::action();
+	if (!rotate) return;
+	const long n = long(rotated.size());
+#pragma omp parallel for schedule(static)
+	for (long i = 0; i < n; ++i) {
+		const shared_ptr<Body>& b = Body::byId(rotated[i].id, scene);
+		State&                  s = *b->state;
+		const sqmath::Quat      q = sqmath::freeRotation(toMath(rotated[i].orientation), toMath(s.inertia), toMath(s.angMom), scene->dt);
+		s.ori                     = toYade(q);
+		s.angVel                  = toYade(sqmath::angularVelocity(q, toMath(s.inertia), toMath(s.angMom)));
+		if (b->isClump()) Clump::moveMembers(b, scene, static_cast<NewtonIntegrator*>(this));
+	}
+#ifdef YADE_OPENMP
+	for (const Real v : threadMaxVelocitySq) // the members' displacements, for the collider
+		maxVelocitySq = math::max(maxVelocitySq, v);
+#endif
 }
 
 } // namespace yade

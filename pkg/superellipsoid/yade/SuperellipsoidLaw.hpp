@@ -6,6 +6,8 @@
 #include <core/GlobalEngine.hpp>
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/FrictPhys.hpp>
+#include <pkg/dem/NewtonIntegrator.hpp>
+#include <array>
 #include <atomic>
 #include <superellipsoid/math/ContactLaw.hpp>
 #include <superellipsoid/math/LoopBalance.hpp>
@@ -33,6 +35,11 @@ public:
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] (set by the Ip2)."))
 		((Vector3r, elasticShearForce, Vector3r::Zero(), , "Elastic part of the shear force on body 2 [N] (history)."))
 		((Vector3r, rollingMoment, Vector3r::Zero(), , "Spring part of the rolling resistance moment on body 2 [N m] (history)."))
+		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
+		((Real, elasticOverlap, 0, , "Overlap of the elastic normal spring [m] (history): advanced every step by the relative normal velocity at the contact point, so that the spring's energy changes by exactly the work of its force, and rescaled at the same stored energy when the stiffness changes; equal to the geometric overlap for spheres. <= 0: no elastic force."))
+		((Real, forceCoefficient, 0, , "Coefficient K of the normal spring F = K elasticOverlap^forceExponent [N/m^forceExponent] (Hertz: 4/3 E* sqrt(R*))."))
+		((Real, forceExponent, 1.5, , "Exponent of the normal spring [-]: 1.5 (Hertz), 1 between flat faces and for the linear law."))
+		((Real, stiffnessRadius, 0, , "The Hertz radius R* [m] from which forceCoefficient was made; a new radius from the geometry remakes the spring at the same stored energy."))
 		((bool, sliding, false, , "Whether the contact slid (Coulomb limit) in the last step.")),
 		createIndex();
 	);
@@ -100,6 +107,19 @@ private:
 	std::unordered_map<Body::id_t, std::vector<FacetContact>> facetContacts;
 };
 
+// Adds each contact's energy terms to YADE's energy tracker (O.energy) under YADE's names: elastPotential (stored in the
+// contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding) and rollDissip (rolling
+// resistance). Safe inside the interaction loop: the names' ids are looked up once per step, serially.
+class ContactEnergyTracker {
+public:
+	void add(Scene& scene, const sqmath::ContactEnergy& energy);
+
+private:
+	void               lookUpIds(Scene& scene);
+	std::atomic<long>  lookedUpAt { -1 }; // the step whose ids are valid (O.energy.clear() forgets the names)
+	std::array<int, 5> ids {};
+};
+
 // Per-thread counts of the contacts a law met in the last interaction loop, in all and in the first piece of the loop's
 // guided schedule (math/LoopBalance), merged and cleared by ContactBookkeeper; no atomics in the loop.
 class LoopBalanceCounters {
@@ -128,8 +148,9 @@ public:
 	shared_ptr<const PreviousContacts> previousContacts;
 	// Whether this loop met a contact that ContactBookkeeper records (a clump member's or a facet's); it reads and clears
 	// it, and skips its pass over the interactions when no law met one.
-	std::atomic<bool>   metRecordedContact { false };
-	LoopBalanceCounters balance;
+	std::atomic<bool>    metRecordedContact { false };
+	LoopBalanceCounters  balance;
+	ContactEnergyTracker energy;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
@@ -185,5 +206,37 @@ private:
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(ContactBookkeeper);
+
+// YADE's NewtonIntegrator with the rotation of aspherical bodies integrated by a symplectic splitting and their
+// rotational kinetic energy in O.energy corrected.
+class SuperellipsoidIntegrator : public NewtonIntegrator {
+public:
+	void action() override;
+
+private:
+	struct StartOrientation {
+		Body::id_t  id;
+		Quaternionr orientation;
+	};
+	bool                          integratesItsRotation(const Body& b) const; // as NewtonIntegrator's aspherical rotation
+	void                          correctKineticEnergy();
+	std::vector<StartOrientation> rotated; // the bodies whose rotation this step re-integrates, with their orientations before it
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(SuperellipsoidIntegrator, NewtonIntegrator,
+		":yref:`NewtonIntegrator` (every attribute and behaviour, translation unchanged) with two corrections for "
+		":yref:`aspherical<Body.aspherical>` bodies (super-ellipsoids and clumps), used by ``superellipsoid.engines()``: "
+		"(1) the orientation over a step is integrated at the step's angular momentum by the symmetric splitting of the free "
+		"rigid body into rotations about its principal axes (Dullweber, Leimkuhler & McLachlan 1997; symplectic, "
+		"time-reversible, second order): YADE 2023.02a's explicit quaternion update gains rotational energy (+3.2 % in 0.2 s "
+		"for tumbling triaxial bodies at w dt = 3e-3, +1.1 % at a 4 times smaller step), this one keeps it within O(dt^2) "
+		"without drift; the angular momentum, integrated by NewtonIntegrator, is untouched. Bodies with a blocked rotation, "
+		"and runs with density scaling, keep NewtonIntegrator's rotation. "
+		"(2) With ``O.trackEnergy`` the kinetic energy (``kinetic``, or ``kinRot`` with kinSplit) is right: NewtonIntegrator "
+		"weighs an aspherical body's spin with R^T I R instead of R I R^T (R the orientation).",
+		((bool, symplecticRotation, true, , "Integrate aspherical rotations by the splitting (False: NewtonIntegrator's own update, e.g. to compare)."))
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(SuperellipsoidIntegrator);
 
 } // namespace yade

@@ -1,0 +1,20 @@
+// Rotation of a rigid body over one time step at constant angular momentum, by the symmetric splitting of the free
+// rigid body into rotations about its principal axes (Dullweber, Leimkuhler & McLachlan 1997): symplectic and
+// time-reversible, second order, so that the kinetic energy of a freely tumbling body stays within O(dt^2) of its
+// value for ever instead of drifting. Eigen only: compiled and unit-tested without YADE.
+#pragma once
+#include "SuperellipsoidGeometry.hpp"
+
+namespace sqmath {
+
+// Orientation (local -> global) after `dt` [s] of a body of principal inertia `inertia` [kg m^2] (local axes) that
+// starts at `orientation` with the global angular momentum `angularMomentum` [kg m^2/s], held constant over the step.
+Quat freeRotation(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum, double dt);
+
+// Global angular velocity [rad/s] of that body: R diag(I)^-1 R^T L.
+Vec3 angularVelocity(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum);
+
+// Rotational kinetic energy [J], 1/2 L . w.
+double rotationalEnergy(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum);
+
+} // namespace sqmath
