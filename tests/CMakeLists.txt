@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests of the Eigen-only math (test_*.cpp) and micro-benchmarks (bench_*.cpp, not run by ctest).
+# Unit tests of the Eigen-only math (test_*.cpp), micro-benchmarks and fuzzers (bench_*.cpp, fuzz_*.cpp, not run by ctest).
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/test_*.cpp)
 foreach(_src ${UNIT_TESTS})
   get_filename_component(_name ${_src} NAME_WE)
@@ -9,7 +9,7 @@ foreach(_src ${UNIT_TESTS})
   target_link_libraries(${_name} PRIVATE superellipsoid_math GTest::gtest_main)
   gtest_discover_tests(${_name} PROPERTIES LABELS unit)
 endforeach()
-file(GLOB UNIT_BENCHMARKS CONFIGURE_DEPENDS unit/bench_*.cpp)
+file(GLOB UNIT_BENCHMARKS CONFIGURE_DEPENDS unit/bench_*.cpp unit/fuzz_*.cpp)
 foreach(_src ${UNIT_BENCHMARKS})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
