@@ -1,7 +1,8 @@
 // Brute-force reference for the deepest points of two overlapping super-ellipsoids, and a fuzz of cold solves of deep
 // overlaps against it (tests/unit/test_deep.cpp runs a part, tests/unit/fuzz_deep.cpp the whole).
-// Independent of the solver: no Newton, no support points; only the gauge, sampled on a dense lattice of body A's
-// surface, then refined by Nelder-Mead from the few best separated samples. Every point it returns lies on A's surface,
+// The reference is independent of the solver (no Newton, no support points; only the pair placement uses those): the
+// gauge of body B sampled on a dense lattice of body A's surface, refined by Nelder-Mead from the few best separated
+// samples. Every point it returns lies on A's surface,
 // so its gauge in B bounds the true minimum from above: a solver result worse than it is wrong, never the reverse.
 #pragma once
 #include "ContactSolver.hpp"
@@ -114,21 +115,23 @@ inline SurfaceMinimum surfaceMinimum(const ShapeParams& a, const Pose& pa, const
 	return best;
 }
 
-// A random pair with a deep overlap: shapes with indices in [2, 10] and half-lengths in [0.2, 1] (aspect up to 5),
-// random orientations, the extents of the two bodies along a random direction u overlapping by overlapFraction (drawn
-// from [minFraction, maxFraction]) of the smallest half-length of both. `centred`: body 2's centre on the line through
-// body 1's along u (the bodies then need not touch: the extents overlap, the support points may miss each other);
-// otherwise shifted sideways so that the support points along u meet before the overlap is applied: they then overlap
-// by at least that much along u, and the centre line runs off the deepest points.
+// Random blocky pairs: shapes with indices in [2, 10] and half-lengths in [0.2, 1] (aspect up to 5), random
+// orientations; body 1 at the origin, body 2 placed by one of the functions below.
 struct RandomPair {
 	ShapeParams s1, s2;
 	Pose        p1, p2;
-	double      overlapFraction;
+	double      overlapFraction { 0 }; // of randomDeepPair; 0 for randomPairCentreNearSurface
 };
 
-inline RandomPair randomDeepPair(std::mt19937& rng, bool centred, double minFraction = 0.1, double maxFraction = 0.5)
+inline Vec3 randomUnit(std::mt19937& rng)
 {
-	std::uniform_real_distribution<double> half(0.2, 1), index(minShapeIndex, maxShapeIndex), fraction(minFraction, maxFraction);
+	std::normal_distribution<double> normal;
+	return Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+}
+
+inline RandomPair randomShapes(std::mt19937& rng)
+{
+	std::uniform_real_distribution<double> half(0.2, 1), index(minShapeIndex, maxShapeIndex);
 	std::normal_distribution<double>       normal;
 	const auto                             shape = [&] {
                 ShapeParams s;
@@ -139,17 +142,41 @@ inline RandomPair randomDeepPair(std::mt19937& rng, bool centred, double minFrac
 	};
 	const auto rotation = [&] { return Quat(normal(rng), normal(rng), normal(rng), normal(rng)).normalized(); };
 	RandomPair k;
-	k.s1                 = shape();
-	k.s2                 = shape();
-	k.p1.orientation     = rotation();
-	k.p2.orientation     = rotation();
-	const Vec3 u         = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-	k.overlapFraction    = fraction(rng);
+	k.s1             = shape();
+	k.s2             = shape();
+	k.p1.orientation = rotation();
+	k.p2.orientation = rotation();
+	return k;
+}
+
+// Extents along a random direction u overlapping by overlapFraction (drawn from [minFraction, maxFraction]) of the
+// smallest half-length of both. `centred`: body 2's centre on the line through body 1's along u (the bodies then need
+// not touch: the extents overlap, the support points may miss each other); otherwise shifted sideways so that the
+// support points along u meet before the overlap is applied: they then overlap by at least that much along u, and the
+// centre line runs off the deepest points. Below one smallest half-length no centre is inside the other body.
+inline RandomPair randomDeepPair(std::mt19937& rng, bool centred, double minFraction = 0.1, double maxFraction = 0.5)
+{
+	RandomPair k         = randomShapes(rng);
+	const Vec3 u         = randomUnit(rng);
+	k.overlapFraction    = std::uniform_real_distribution<double>(minFraction, maxFraction)(rng);
 	const double overlap = k.overlapFraction * std::min(k.s1.halfLengths.minCoeff(), k.s2.halfLengths.minCoeff());
 	const Vec3   support1 = k.p1.orientation * supportPoint(k.s1, k.p1.orientation.conjugate() * u);
 	const Vec3   support2 = k.p2.orientation * supportPoint(k.s2, k.p2.orientation.conjugate() * -u);
 	const Vec3   offset   = support1 - support2 - overlap * u;
 	k.p2.position         = k.p1.position + (centred ? Vec3(offset.dot(u) * u) : offset);
+	return k;
+}
+
+// The deepest overlaps short of a centre inside the other body: one body's centre (body 2's when `second`, else
+// body 1's) just outside the other's surface, on a random ray scaled by 1 + [0, maxGap]. About half the pairs then
+// have the other centre inside, which the solver flags.
+inline RandomPair randomPairCentreNearSurface(std::mt19937& rng, bool second, double maxGap = 0.1)
+{
+	RandomPair   k     = randomShapes(rng);
+	const Vec3   d     = randomUnit(rng);
+	const double scale = 1 + std::uniform_real_distribution<double>(0, maxGap)(rng);
+	const Vec3   ray   = second ? Vec3(k.p1.orientation * (d / gauge(k.s1, d))) : Vec3(-(k.p2.orientation * (d / gauge(k.s2, d))));
+	k.p2.position      = k.p1.position + scale * ray;
 	return k;
 }
 

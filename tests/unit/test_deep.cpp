@@ -11,7 +11,7 @@ using namespace deepref;
 namespace {
 
 // A solver result counts as a wrong depth when the gauge of its deepest point in the other body exceeds the reference
-// minimum by more than this. Correct results agree with the reference to ~4e-15 (the largest excess over 10^4 fuzz
+// minimum by more than this. Correct results agree with the reference to ~3e-15 (the largest excess over 10^4 fuzz
 // pairs, rounding), while a depth error of 1e-9 of the body's size matters to no contact force.
 constexpr double wrongDepthTolerance = 1e-9;
 
@@ -19,13 +19,13 @@ struct FuzzCounts {
 	int pairs { 0 }, flagged { 0 }, wrong { 0 };
 };
 
-// `pairs` overlapping pairs (pairs that the reference finds apart are drawn again), half of them centred.
-FuzzCounts fuzz(unsigned seed, int pairs, double maxFraction)
+// Cold solves of `pairs` overlapping pairs drawn by `draw` (drawn again when no point of body 1's surface is inside
+// body 2: apart, or body 2 contained), against the reference.
+template <class Draw> FuzzCounts fuzz(int pairs, Draw draw)
 {
-	std::mt19937 rng(seed);
-	FuzzCounts   n;
+	FuzzCounts n;
 	while (n.pairs < pairs) {
-		const RandomPair pair = randomDeepPair(rng, n.pairs % 2 == 0, 0.1, maxFraction);
+		const RandomPair pair = draw(n.pairs);
 		const Comparison c    = compare(pair, coldSolve(pair));
 		if (c.reference1.gauge >= 1) continue;
 		++n.pairs;
@@ -77,7 +77,8 @@ TEST(Deep, ColdSolvesOfDeepOverlapsFindTheDeepestPoints)
 {
 	// Extents overlapping by 0.1 to 0.5 of the smallest half-length: no centre is inside the other body, so every solve
 	// should converge (none flagged in 10^4 fuzz pairs).
-	const FuzzCounts n = fuzz(1, 500, 0.5);
+	std::mt19937     rng(1);
+	const FuzzCounts n = fuzz(500, [&](int k) { return randomDeepPair(rng, k % 2 == 0, 0.1, 0.5); });
 	RecordProperty("flagged", n.flagged);
 	EXPECT_EQ(n.wrong, 0);
 	EXPECT_EQ(n.flagged, 0);
@@ -86,8 +87,20 @@ TEST(Deep, ColdSolvesOfDeepOverlapsFindTheDeepestPoints)
 TEST(Deep, ColdSolvesOfDeeperOverlapsFindTheDeepestPointsOrAreFlagged)
 {
 	// Up to 1.5 of the smallest half-length: some centres are inside the other body, which the solver flags.
-	const FuzzCounts n = fuzz(2, 200, 1.5);
+	std::mt19937     rng(2);
+	const FuzzCounts n = fuzz(200, [&](int k) { return randomDeepPair(rng, k % 2 == 0, 0.1, 1.5); });
 	RecordProperty("flagged", n.flagged);
 	EXPECT_EQ(n.wrong, 0);
 	EXPECT_LT(n.flagged, n.pairs / 10);
+}
+
+TEST(Deep, ColdSolvesWithACentreJustOutsideTheOtherBodyFindTheDeepestPointsOrAreFlagged)
+{
+	// The deepest overlaps the solver still answers: every unflagged result is right. About half have the other centre
+	// inside and are flagged, some of them with points far off the reference (the YADE adapter uses its fallback then).
+	std::mt19937     rng(3);
+	const FuzzCounts n = fuzz(200, [&](int k) { return randomPairCentreNearSurface(rng, k % 2 == 0); });
+	RecordProperty("flagged", n.flagged);
+	EXPECT_EQ(n.wrong, 0);
+	EXPECT_LT(n.flagged, 0.7 * n.pairs);
 }
