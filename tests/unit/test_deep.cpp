@@ -76,7 +76,9 @@ TEST(Reference, AgreesWithADenserSearch)
 TEST(Deep, ColdSolvesOfDeepOverlapsFindTheDeepestPoints)
 {
 	// Extents overlapping by 0.1 to 0.5 of the smallest half-length: no centre is inside the other body, so every solve
-	// should converge (none flagged in 10^4 fuzz pairs).
+	// should converge (none flagged in 10^4 fuzz pairs). A converged point with lambda >= 0 is a KKT point of the convex
+	// problem "minimise psi2 over solid body 1", so the global minimum whenever body 2's centre is outside body 1: a
+	// wrong depth would take a false convergence.
 	std::mt19937     rng(1);
 	const FuzzCounts n = fuzz(500, [&](int k) { return randomDeepPair(rng, k % 2 == 0, 0.1, 0.5); });
 	RecordProperty("flagged", n.flagged);
