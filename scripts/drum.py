@@ -44,7 +44,9 @@ Protocol
 Measures (result.json, ``measured``): ``angleOfRepose`` [deg] (mean over the measurement), ``angleStd``,
 ``angleHalves`` (means over its two halves), ``angleFromCentroid`` [deg], ``torque`` [N m] (mean driving torque),
 ``torqueStd``, ``torqueFromWeight`` [N m], ``steady``, ``startupTime`` [s] (rotation time to the steady state),
-``measuredSamples``, ``froude``, ``bedMass`` [kg], ``settleTime`` [s], ``timeStep`` [s].
+``measuredSamples``, ``froude``, ``bedMass`` [kg], ``settleTime`` [s], ``timeStep`` [s], ``energy`` (YADE's energy
+tracker from the start of the rotation, scenario.energyBalance: its terms [J], the external work of gravity and of the
+drum's facets, ``boundaryWork``, and ``imbalance``, the change of the total over that work: 0 when energy is conserved).
 """
 import argparse
 import math
@@ -329,6 +331,7 @@ def rotate(options, ids, facets, writer):
 	        'measureStart': None,
 	        'period': period,
 	}
+	reference = scenario.startEnergyTracking()
 	run['steady'] = spinUp(options, ids, facets, writer, run)
 	run['measureStart'] = O.time
 	writer.progress(
@@ -345,7 +348,7 @@ def rotate(options, ids, facets, writer):
 			        fractionDone(options, run), ids,
 			        "measuring: angle %.1f deg, torque %.3g N m" % (np.nanmean(np.array(samples)[:, 0]), np.mean(np.array(samples)[:, 1]))
 			)
-	return summarize(np.array(samples), run, options, ids)
+	return dict(summarize(np.array(samples), run, options, ids), energy=scenario.energyBalance(reference))
 
 
 def spinUp(options, ids, facets, writer, run):

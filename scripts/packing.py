@@ -17,7 +17,8 @@ Protocol
    long rods, aspect 3, do not fit at 20 %).
 3. Pouring and settling under gravity g = 9.81 m/s^2 with Hertz-Mindlin contacts (restitution sets the viscous
    damping) and no numerical damping unless ``--damping``. Every ``checkEvery`` steps the time series is written
-   (kinetic energy ratio, unbalanced force, coordination number). The bed is *settled* once the fall time
+   (kinetic energy ratio, unbalanced force, coordination number, and YADE's energy balance from the start: gravity's
+   work, the energy dissipated so far, ``energyImbalance``). The bed is *settled* once the fall time
    sqrt(2 z_top / g) of the generation region has passed and both the kinetic energy relative to the potential
    energy scale, Ek / (M g D) (M the total mass), is below ``keThreshold`` and YADE's unbalanced force is below
    ``unbalancedThreshold``; the run also stops at ``maxTime`` (``settled`` is then false).
@@ -36,7 +37,9 @@ Protocol
    * ``orderParameter`` = <P2(cos theta)>, theta between the particle axis (long axis of a prolate, short axis of an oblate)
      and the vertical; ``nematicOrder``, ``director``, ``directorTilt`` (scenario.orderParameters); null for spheres;
    * ``settled``, ``settleTime`` [s], ``keRatio``, ``unbalancedForce``, ``escaped`` (particles centred outside the
-     container), ``timeStep`` [s].
+     container), ``timeStep`` [s];
+   * ``energy``: YADE's energy tracker at the end (scenario.energyBalance: its terms [J], their total, the external
+     work and ``imbalance``, the change of the total over the work gravity did: 0 when energy is conserved).
 """
 import argparse
 import math
@@ -94,18 +97,30 @@ def buildScene(options):
 
 
 def settle(options, ids, writer, generationTop):
-	"""Run until settled (see the module docstring) or maxTime; return (settled, keRatio, unbalanced force)."""
+	"""Run until settled (see the module docstring) or maxTime; return (settled, keRatio, unbalanced force, energy
+	balance)."""
 	energyScale = sum(O.bodies[i].state.mass for i in ids) * GRAVITY * options.diameter
 	fallTime = math.sqrt(2 * generationTop / GRAVITY)
+	reference = scenario.startEnergyTracking()
 	while True:
 		O.run(options.checkEvery, True)
 		keRatio = scenario.kineticEnergy(ids) / energyScale
 		unbalanced = scenario.unbalancedForce()
-		writer.series('settling', t=O.time, keRatio=keRatio, unbalancedForce=unbalanced, coordination=scenario.coordinationNumber(ids))
+		energy = scenario.energyBalance(reference)
+		writer.series(
+		        'settling',
+		        t=O.time,
+		        keRatio=keRatio,
+		        unbalancedForce=unbalanced,
+		        coordination=scenario.coordinationNumber(ids),
+		        gravityWork=-energy['terms']['gravWork'],
+		        dissipated=sum(v for k, v in energy['terms'].items() if k.endswith('Dissip') or k == 'nonviscDamp'),
+		        energyImbalance=energy['imbalance']
+		)
 		writer.maybeSnapshot(ids)
 		settled = O.time > fallTime and keRatio < options.keThreshold and unbalanced < options.unbalancedThreshold
 		if settled or O.time >= options.maxTime:
-			return settled, keRatio, unbalanced
+			return settled, keRatio, unbalanced, energy
 		writer.progress(O.time / options.maxTime, ids, "Ek/(MgD) = %.2e  unbalanced = %.3f  (ETA: to maxTime at most)" % (keRatio, unbalanced))
 
 
@@ -241,9 +256,9 @@ def main():
 	        flush=True
 	)
 	writer.maybeSnapshot(ids)
-	settled, keRatio, unbalanced = settle(options, ids, writer, generationTop)
+	settled, keRatio, unbalanced, energy = settle(options, ids, writer, generationTop)
 	measured = measure(options, ids, width)
-	measured.update(settled=settled, settleTime=O.time, keRatio=keRatio, unbalancedForce=unbalanced)
+	measured.update(settled=settled, settleTime=O.time, keRatio=keRatio, unbalancedForce=unbalanced, energy=energy)
 	if options.vtkEvery:
 		writer.snapshot(ids)
 	result = writer.finish(measured, ids)

@@ -1,5 +1,5 @@
-"""Measures of a scene of particles, the same for both models: particle frames and support, inside tests, energies,
-contacts, coordination and orientational order."""
+"""Measures of a scene of particles, the same for both models: particle frames and support, inside tests, energies
+(kinetic, and the balance of YADE's energy tracker), contacts, coordination and orientational order."""
 import math
 
 import numpy as np
@@ -77,13 +77,40 @@ def centresAndMasses(ids):
 
 def kineticEnergy(ids):
 	"""Total kinetic energy [J] of the particles `ids` (bodies or clumps): translational plus rotational about the
-	principal axes, 1/2 m v^2 + 1/2 sum I_k w_k^2 with w in the body frame."""
+	principal axes, 1/2 m v^2 + 1/2 sum L_k^2 / I_k with the angular momentum L in the body frame for aspherical bodies
+	(which NewtonIntegrator integrates), 1/2 sum I_k w_k^2 for the others."""
 	total = 0.0
 	for i in ids:
-		state = O.bodies[i].state
-		localSpin = np.array(state.ori.conjugate() * state.angVel)
-		total += 0.5 * state.mass * state.vel.squaredNorm() + 0.5 * float(np.dot(np.array(state.inertia), localSpin**2))
+		body = O.bodies[i]
+		state = body.state
+		if body.aspherical:
+			rotational = 0.5 * float(np.sum(np.array(state.ori.conjugate() * state.angMom)**2 / np.array(state.inertia)))
+		else:
+			rotational = 0.5 * float(np.dot(np.array(state.inertia), np.array(state.ori.conjugate() * state.angVel)**2))
+		total += 0.5 * state.mass * state.vel.squaredNorm() + rotational
 	return total
+
+
+def startEnergyTracking():
+	"""Turn YADE's energy tracker on (O.trackEnergy) with its sums cleared and run one step, after which the terms that
+	are states (kinetic, elastPotential) hold values; return O.energy.total() then [J], the reference of
+	:func:`energyBalance`."""
+	O.energy.clear()
+	O.trackEnergy = True
+	O.step()
+	return O.energy.total()
+
+
+def energyBalance(reference):
+	"""YADE's energy tracker summed up (``superellipsoid.engines()`` feeds it from every contact and the integrator):
+	``terms`` (O.energy's entries [J]: kinetic, elastPotential, the dissipations, gravWork and boundaryWork, minus the
+	work done by gravity and by moving walls or facets), ``total`` (their sum), ``externalWork`` (|gravWork| +
+	|boundaryWork|) and ``imbalance``: (total - reference) / externalWork, 0 for a run that conserves energy (None without
+	external work). `reference`: O.energy.total() when tracking started (:func:`startEnergyTracking`)."""
+	terms = {name: float(value) for name, value in O.energy.items()}
+	total = float(O.energy.total())
+	external = abs(terms.get('gravWork', 0.0)) + abs(terms.get('boundaryWork', 0.0))
+	return {'terms': terms, 'total': total, 'externalWork': external, 'imbalance': (total - reference) / external if external > 0 else None}
 
 
 def unbalancedForce():

@@ -27,5 +27,5 @@ shapeIndex > 2; the ellipsoid's volume for ms, whose clump carries the ellipsoid
 
 from .options import COMMON_OPTIONS, dampingValue, halfLengthsFor, nonNegativeFloat, nonNegativeInt, optionName, parseOptions, positiveFloat, positiveInt  # noqa: F401
 from .particles import addParticle, createMaterial, particleVolume, randomOrientation, randomPlacement, randomPlacementInColumn, seedGenerators  # noqa: F401
-from .measures import centresAndMasses, contactPairs, coordinationNumber, insideParticle, kineticEnergy, orderParameters, particleAxis, particleFrame, supportExtent, supportValues, unbalancedForce  # noqa: F401
+from .measures import centresAndMasses, contactPairs, coordinationNumber, energyBalance, insideParticle, kineticEnergy, orderParameters, particleAxis, particleFrame, startEnergyTracking, supportExtent, supportValues, unbalancedForce  # noqa: F401
 from .output import NOT_FINITE, ResultWriter, Undefined, formatMeasured  # noqa: F401

@@ -100,3 +100,16 @@ TEST(Rotation, OrientationConvergesAtSecondOrder)
 	EXPECT_LT(coarse, 1e-2);
 	EXPECT_NEAR(coarse / fine, 4.0, 0.4) << coarse << " then " << fine;
 }
+
+TEST(Rotation, MeanAngularVelocityTurnsOneOrientationIntoTheOther)
+{
+	for (double angle : { 1e-9, 1e-3, 0.5, 3.0 }) {
+		const Vec3   axis = Vec3(0.3, -1, 2).normalized();
+		const double dt   = 1e-4;
+		const Quat   to   = Quat(Eigen::AngleAxisd(angle, axis)) * start;
+		const Vec3   w    = meanAngularVelocity(start, to, dt);
+		EXPECT_LT((w * dt - angle * axis).norm(), 1e-12 * std::max(1.0, angle)) << angle;
+		EXPECT_LT((meanAngularVelocity(start, Quat(-to.coeffs()), dt) - w).norm(), 1e-9 * w.norm()) << "q and -q are one rotation";
+	}
+	EXPECT_EQ(meanAngularVelocity(start, start, 1e-3), Vec3::Zero());
+}

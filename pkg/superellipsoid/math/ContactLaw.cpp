@@ -80,7 +80,9 @@ namespace {
 	}
 
 	// One step of the normal spring. An exact depth (spheres) is the overlap itself; otherwise the overlap advances by
-	// the relative normal velocity, along the mean of this step's and the previous step's normals (second order).
+	// the relative normal velocity, along the mean of this step's and the previous step's normals, and a new stiffness
+	// is taken in the middle of the step (both second order: a change of stiffness at the step's end would leave an
+	// error of first order in dt wherever the radius changes along the contact).
 	void advanceNormalSpring(const ContactParameters& p, const ContactKinematics& k, NormalSpring& spring)
 	{
 		const NormalSpring fresh = geometricSpring(p, k);
@@ -88,11 +90,12 @@ namespace {
 			spring = fresh;
 			return;
 		}
-		const Vec3 meanNormal = k.normal + k.previousNormal; // vanishes when the normal flips
-		const Vec3 along      = meanNormal.squaredNorm() > 1e-12 ? Vec3(meanNormal.normalized()) : k.normal;
-		spring.overlap -= k.relativeVelocity.dot(along) * k.dt;
-		const bool geometryChanged = fresh.radius != spring.radius || fresh.exponent != spring.exponent;
-		if (fresh.coefficient > 0 && geometryChanged) remakeAtSameEnergy(spring, fresh);
+		const Vec3   meanNormal = k.normal + k.previousNormal; // vanishes when the normal flips
+		const Vec3   along      = meanNormal.squaredNorm() > 1e-12 ? Vec3(meanNormal.normalized()) : k.normal;
+		const double halfStep   = -0.5 * k.relativeVelocity.dot(along) * k.dt;
+		spring.overlap += halfStep;
+		if (fresh.coefficient > 0 && (fresh.radius != spring.radius || fresh.exponent != spring.exponent)) remakeAtSameEnergy(spring, fresh);
+		spring.overlap += halfStep;
 	}
 
 	double springEnergy(const Vec3& force, double stiffness) { return stiffness > 0 ? 0.5 * force.squaredNorm() / stiffness : 0; }
@@ -158,7 +161,7 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	const double mass   = k.parallelStiffness > 0 ? k.effectiveMass * kn / (kn + k.parallelStiffness) : k.effectiveMass;
 	const double cn     = 2 * p.dampingNormal * std::sqrt(mass * kn);
 	const double fn     = std::max(0.0, elasticForce - cn * vn); // no attraction from the dashpot
-	energy.normalDamping = (elasticForce - fn) * vn * k.dt;       // >= 0: the spring's power minus the force's
+	energy.normalDamping = -0.5 * (history.previousNormalDamping + fn - elasticForce) * vn * k.dt;
 	out.normalForce      = fn * k.normal;
 	out.normalStiffness  = kn;
 
@@ -168,19 +171,21 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	Vec3& shear        = history.elasticShearForce;
 	energy.friction += restiffen(shear, history.shearStiffness, ks);
 	history.shearStiffness = ks;
+	const Vec3 start       = shear; // the elastic force at the step's start
 	shear -= ks * vs * k.dt;
 	const double maxShear = p.friction * fn;
 	const double cs       = 2 * p.dampingShear * std::sqrt(mass * ks);
 	if (shear.norm() > maxShear) {
-		const Vec3 trial = shear;
 		shear *= (shear.norm() > 0 ? maxShear / shear.norm() : 0.0);
-		energy.friction += ks > 0 ? shear.dot(trial - shear) / ks : 0;
 		out.shearForce = shear;
 		out.sliding    = true;
 	} else {
 		out.shearForce = shear - cs * vs;
-		energy.shearDamping += cs * vs.squaredNorm() * k.dt;
 	}
+	// Dissipation = minus the work on the bodies (trapezoid, as the leapfrog integrator does it) minus the spring's gain:
+	// exactly 0 while sticking, the Coulomb slip's work while sliding.
+	energy.friction += -0.5 * (start + shear).dot(vs) * k.dt - (springEnergy(shear, ks) - springEnergy(start, ks));
+	energy.shearDamping = -0.5 * (history.previousShearDamping + out.shearForce - shear).dot(vs) * k.dt;
 
 	if (p.rollingFriction > 0) out.rollingMoment = rollingMoment(p, k, kn, fn, history, energy);
 	energy.elastic = storedEnergy(history);

@@ -83,6 +83,11 @@ struct ContactHistory {
 	NormalSpring normal;
 	double       shearStiffness { 0 };   // ks of the previous step [N/m] (0: none yet)
 	double       rollingStiffness { 0 }; // kr of the previous step [N m/rad] (0: none yet)
+	// The dashpots' forces of the previous step (on body 2; normal: along the normal): their dissipation over the step
+	// is the trapezoid of the previous and the new force times the step's velocity, which is what YADE's leapfrog
+	// integrator makes them do (the new force alone would count it with an error of first order in dt).
+	double previousNormalDamping { 0 };         // [N]
+	Vec3   previousShearDamping { 0, 0, 0 };    // [N]
 };
 
 // What a step of a contact did to the energy [J], for YADE's energy tracker.

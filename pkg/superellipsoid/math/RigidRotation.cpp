@@ -29,6 +29,15 @@ Quat freeRotation(const Quat& orientation, const Vec3& inertia, const Vec3& angu
 	return q.normalized();
 }
 
+Vec3 meanAngularVelocity(const Quat& from, const Quat& to, double dt)
+{
+	Quat turn = to * from.conjugate();
+	if (turn.w() < 0) turn.coeffs() *= -1; // the shorter way round
+	const double sine = turn.vec().norm();
+	if (sine == 0) return Vec3::Zero();
+	return (2 * std::atan2(sine, turn.w()) / (sine * dt)) * turn.vec();
+}
+
 Vec3 angularVelocity(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum)
 {
 	return orientation * (orientation.conjugate() * angularMomentum).cwiseQuotient(inertia);

@@ -11,6 +11,11 @@ namespace sqmath {
 // starts at `orientation` with the global angular momentum `angularMomentum` [kg m^2/s], held constant over the step.
 Quat freeRotation(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum, double dt);
 
+// The constant global angular velocity [rad/s] that turns `from` into `to` in `dt` [s]: the rotation vector of
+// to from^-1 over dt. It moves a body's material points over the step as the step did, to second order with the
+// branch vectors of the middle of the step, as YADE's half-step velocities move the centres.
+Vec3 meanAngularVelocity(const Quat& from, const Quat& to, double dt);
+
 // Global angular velocity [rad/s] of that body: R diag(I)^-1 R^T L.
 Vec3 angularVelocity(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum);
 

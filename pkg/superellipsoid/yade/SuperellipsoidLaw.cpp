@@ -177,6 +177,10 @@ namespace {
 		h.normal            = { phys.elasticOverlap, phys.forceCoefficient, phys.forceExponent, phys.stiffnessRadius };
 		h.shearStiffness    = phys.ks;
 		h.rollingStiffness  = phys.rollingStiffness;
+		if (phys.forceCoefficient > 0) { // the dashpots' parts of the previous step's forces
+			h.previousNormalDamping = phys.normalForce.norm() - h.normal.force();
+			h.previousShearDamping  = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
+		}
 		return h;
 	}
 
@@ -189,6 +193,16 @@ namespace {
 		phys.forceExponent     = h.normal.exponent;
 		phys.stiffnessRadius   = h.normal.radius;
 		phys.rollingStiffness  = h.rollingStiffness;
+	}
+
+	// Work [J] that moving bodies which the integrator does not move by forces (walls, facets turned by a
+	// RotationEngine, ...) do on the contact in this step: `force` and `moment` act on body 2, their reactions on body 1.
+	Real boundaryWork(const Body& b1, const Body& carrier1, const Body& b2, const Body& carrier2, const SuperellipsoidGeom& g, const Vector3r& force, const Vector3r& moment)
+	{
+		Real power = 0;
+		if (!carrier1.isDynamic()) power += force.dot(b1.state->vel + b1.state->angVel.cross(g.branch1)) + moment.dot(b1.state->angVel);
+		if (!carrier2.isDynamic()) power -= force.dot(b2.state->vel + b2.state->angVel.cross(g.branch2)) + moment.dot(b2.state->angVel);
+		return power;
 	}
 
 	// Whether the law has not yet made the contact's spring: a new contact, or one of a scene saved before the spring
@@ -234,7 +248,10 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	phys.kn          = f.normalStiffness;
 	phys.ks          = f.shearStiffness;
 	phys.sliding     = f.sliding;
-	if (scene->trackEnergy) energy.add(*scene, f.energy); // the tangential springs' energy released at the end included
+	if (scene->trackEnergy) {
+		energy.add(*scene, f.energy); // the tangential springs' energy released at the end included
+		energy.addBoundaryWork(*scene, scene->dt * boundaryWork(*b1, carrier1, *b2, carrier2, geom, phys.normalForce + phys.shearForce, toYade(f.rollingMoment)));
+	}
 	// A contact ends when the bodies part and its normal spring is released (the elastic overlap may outlast the
 	// geometric one by its drift: the force still pushes until the energy is given back).
 	if (geom.penetrationDepth <= 0 && !(phys.elasticOverlap > 0)) return false;
@@ -251,8 +268,9 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 }
 
 namespace {
-	enum EnergyTerm { elasticTerm, normalDampingTerm, shearDampingTerm, frictionTerm, rollingTerm, energyTerms };
-	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip", "shearDampDissip", "plastDissip", "rollDissip" };
+	enum EnergyTerm { elasticTerm, normalDampingTerm, shearDampingTerm, frictionTerm, rollingTerm, boundaryTerm, energyTerms };
+	const char* const energyNames[energyTerms]
+	        = { "elastPotential", "normDampDissip", "shearDampDissip", "plastDissip", "rollDissip", "boundaryWork" };
 }
 
 void ContactEnergyTracker::lookUpIds(Scene& scene)
@@ -273,9 +291,17 @@ void ContactEnergyTracker::lookUpIds(Scene& scene)
 void ContactEnergyTracker::add(Scene& scene, const sqmath::ContactEnergy& e)
 {
 	lookUpIds(scene);
-	const Real values[energyTerms] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling };
-	for (int t = 0; t < energyTerms; ++t)
+	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling };
+	for (int t = 0; t <= rollingTerm; ++t)
 		if (values[t] != 0 || t == elasticTerm) scene.energy->energies.add(ids[t], values[t]);
+}
+
+// As gravWork: minus the work done on the particles, so that O.energy.total() is conserved.
+void ContactEnergyTracker::addBoundaryWork(Scene& scene, Real work)
+{
+	if (work == 0) return;
+	lookUpIds(scene);
+	scene.energy->energies.add(ids[boundaryTerm], -work);
 }
 
 LoopBalanceCounters::LoopBalanceCounters()
@@ -404,7 +430,8 @@ bool SuperellipsoidIntegrator::integratesItsRotation(const Body& b) const
 }
 
 // NewtonIntegrator::updateEnergy takes an aspherical body's rotational energy as 1/2 w.(R^T I R) w, R its orientation
-// (local -> global); it is 1/2 w.(R I R^T) w. The difference goes into the same entry before NewtonIntegrator adds its own.
+// (local -> global); it is 1/2 L.(R I^-1 R^T) L, L the angular momentum (the step's mean w gives it to O(dt) only). The
+// difference goes into the same entry before NewtonIntegrator adds its own.
 void SuperellipsoidIntegrator::correctKineticEnergy()
 {
 	Real error = 0;
@@ -414,7 +441,7 @@ void SuperellipsoidIntegrator::correctKineticEnergy()
 		if (scene->subdomain != b->subdomain || b->getIsSubdomain() || b->getIsFluidDomainBbox()) continue;
 #endif
 		const State& s = *b->state;
-		error += 0.5 * ((s.ori.conjugate() * s.angVel).cwiseAbs2().dot(s.inertia) - (s.ori * s.angVel).cwiseAbs2().dot(s.inertia));
+		error += sqmath::rotationalEnergy(toMath(s.ori), toMath(s.inertia), toMath(s.angMom)) - 0.5 * (s.ori * s.angVel).cwiseAbs2().dot(s.inertia);
 	}
 	if (error == 0) return;
 	int id = -1;
@@ -438,9 +465,10 @@ void SuperellipsoidIntegrator::action()
 	for (long i = 0; i < n; ++i) {
 		const shared_ptr<Body>& b = Body::byId(rotated[i].id, scene);
 		State&                  s = *b->state;
-		const sqmath::Quat      q = sqmath::freeRotation(toMath(rotated[i].orientation), toMath(s.inertia), toMath(s.angMom), scene->dt);
-		s.ori                     = toYade(q);
-		s.angVel                  = toYade(sqmath::angularVelocity(q, toMath(s.inertia), toMath(s.angMom)));
+		const sqmath::Quat      start = toMath(rotated[i].orientation);
+		const sqmath::Quat      q     = sqmath::freeRotation(start, toMath(s.inertia), toMath(s.angMom), scene->dt);
+		s.ori                         = toYade(q);
+		s.angVel                      = toYade(sqmath::meanAngularVelocity(start, q, scene->dt)); // as vel, the step's
 		if (b->isClump()) Clump::moveMembers(b, scene, static_cast<NewtonIntegrator*>(this));
 	}
 #ifdef YADE_OPENMP

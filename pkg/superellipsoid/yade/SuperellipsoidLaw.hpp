@@ -108,16 +108,18 @@ private:
 };
 
 // Adds each contact's energy terms to YADE's energy tracker (O.energy) under YADE's names: elastPotential (stored in the
-// contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding) and rollDissip (rolling
-// resistance). Safe inside the interaction loop: the names' ids are looked up once per step, serially.
+// contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding), rollDissip (rolling resistance)
+// and boundaryWork (minus the work of walls and facets moved kinematically, as gravWork). Safe inside the interaction
+// loop: the names' ids are looked up once per step, serially.
 class ContactEnergyTracker {
 public:
 	void add(Scene& scene, const sqmath::ContactEnergy& energy);
+	void addBoundaryWork(Scene& scene, Real work); // [J] done on the contact by bodies moved kinematically
 
 private:
 	void               lookUpIds(Scene& scene);
 	std::atomic<long>  lookedUpAt { -1 }; // the step whose ids are valid (O.energy.clear() forgets the names)
-	std::array<int, 5> ids {};
+	std::array<int, 6> ids {};
 };
 
 // Per-thread counts of the contacts a law met in the last interaction loop, in all and in the first piece of the loop's
