@@ -10,7 +10,9 @@
 #     gas's change in the same seed, whichever is larger; linear momentum conserved to round-off (1e-12 of sum m |v|);
 #     the rotational share of the kinetic energy near equipartition (0.3-0.6: 0.36-0.52 measured over the
 #     aspherical gases after 25 collisions, 1/2 at equilibrium); the mixed gas of seed 1 again at dt/4 changes its
-#     energy less (the error converges); O.energy.total() equals kinetic + elastic (nothing dissipated);
+#     energy less (the error converges); O.energy.total() equals kinetic + elastic (nothing dissipated), and its kinetic
+#     energy equals the bodies' (YADE's NewtonIntegrator weighs an aspherical body's spin wrongly, see
+#     SuperellipsoidIntegrator);
 # (c) the mixed gas with friction 0.5 and rolling resistance 0.1 (restitution 1): its mechanical energy never grows
 #     (every sample within 2e-4 of the lowest energy before it: the integration noise of the elastic gases) and
 #     O.energy.total() stays within 1e-3 of the initial energy: what is lost is booked as friction and rolling
@@ -130,7 +132,13 @@ def _seEnergyCheck():
 		energy0, total0 = mechanical(), O.energy.total()
 		lowest, growth, seen, last = energy0, 0.0, 0, set()
 		while seen < collisions * n / 2:
-			O.run(50, True)
+			O.run(49, True)
+			before = kineticEnergy(ids)  # what the integrator counts in the next step, from these velocities
+			O.step()
+			check(
+			        abs(O.energy['kinetic'] - before) <= 1e-12 * before,
+			        "%s gas: O.energy's kinetic energy %.15g J, the bodies' %.15g J" % (kind, O.energy['kinetic'], before)
+			)
 			now = set((I.id1, I.id2) for I in O.interactions if I.isReal)
 			seen, last = seen + len(now - last), now
 			lowest = min(lowest, mechanical())
@@ -138,7 +146,6 @@ def _seEnergyCheck():
 		momentum = sum((O.bodies[i].state.mass * O.bodies[i].state.vel for i in ids), Vector3.Zero)
 		translational = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in ids)
 		kinetic = kineticEnergy(ids)
-		check(abs(O.energy['kinetic'] - kinetic) <= 1e-9 * kinetic, "%s gas: O.energy kinetic %g J, bodies %g J" % (kind, O.energy['kinetic'], kinetic))
 		return (
 		        mechanical() / energy0 - 1, (momentum - momentum0).norm() / scale, 1 - translational / kinetic, (O.energy.total() - total0) / energy0,
 		        growth / energy0

@@ -98,6 +98,22 @@ namespace {
 		spring.overlap += halfStep;
 	}
 
+	// The relaxation of the elastic overlap to the geometric one (ContactParameters::overlapRelaxation); returns the
+	// energy it took out of the spring [J].
+	double relaxOverlap(const ContactParameters& p, const ContactKinematics& k, double age, NormalSpring& spring)
+	{
+		if (k.depthIsExact || !(p.overlapRelaxation > 0)) return 0;
+		NormalSpring probe = spring; // the stiffness of the deeper of the two overlaps sets the contact's duration
+		probe.overlap      = std::max(spring.overlap, k.depth);
+		const double kn    = probe.stiffness();
+		if (!(kn > 0 && k.effectiveMass > 0)) return 0;
+		const double duration = M_PI * std::sqrt(k.effectiveMass / kn);
+		if (age < 2 * duration) return 0;
+		const double before = spring.energy();
+		spring.overlap += std::min(1.0, k.dt / (p.overlapRelaxation * duration)) * (k.depth - spring.overlap);
+		return before - spring.energy();
+	}
+
 	double springEnergy(const Vec3& force, double stiffness) { return stiffness > 0 ? 0.5 * force.squaredNorm() / stiffness : 0; }
 
 	// A tangential spring (shear force or rolling moment) whose stiffness changed from `before` to `after`: rescaled to the
@@ -154,6 +170,8 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	ContactEnergy& energy = out.energy;
 	NormalSpring&  spring = history.normal;
 	advanceNormalSpring(p, k, spring);
+	energy.relaxation = relaxOverlap(p, k, history.age, spring);
+	history.age += k.dt;
 	const double elasticForce = spring.force(), kn = spring.stiffness();
 	const double vn           = k.relativeVelocity.dot(k.normal); // < 0 when approaching
 	const Vec3   vs           = k.relativeVelocity - vn * k.normal;

@@ -25,6 +25,8 @@ enum class NormalModel { hertzMindlin, linear };
 
 // Rolling dashpot ratio eta_r [-] recommended by Ai et al. (2011), the default of every rolling resistance.
 constexpr double recommendedRollingDamping = 0.3;
+// Contact durations over which a normal spring's elastic overlap relaxes to the geometric overlap [-] (see ContactParameters).
+constexpr double defaultOverlapRelaxation = 10;
 
 struct ContactParameters {
 	NormalModel model { NormalModel::hertzMindlin };
@@ -37,6 +39,11 @@ struct ContactParameters {
 	double      friction { 0 };                               // Coulomb coefficient tan(phi) [-]
 	double      rollingFriction { 0 };                        // rolling resistance coefficient mu_r [-]; 0 disables it
 	double      rollingDamping { recommendedRollingDamping }; // rolling dashpot ratio eta_r [-]
+	// Once a contact has lasted two contact durations t_c = pi sqrt(m* / kn), its elastic overlap relaxes to the
+	// geometric one at the rate dt / (overlapRelaxation t_c) [-]: a collision (~ t_c) keeps its energy exactly, while a
+	// contact that lasts (a block rocking or rolling on its rounded edges, whose radius changes without end) cannot
+	// drift away from the geometry; <= 0: never.
+	double overlapRelaxation { defaultOverlapRelaxation };
 };
 
 struct ContactKinematics {
@@ -83,6 +90,7 @@ struct ContactHistory {
 	NormalSpring normal;
 	double       shearStiffness { 0 };   // ks of the previous step [N/m] (0: none yet)
 	double       rollingStiffness { 0 }; // kr of the previous step [N m/rad] (0: none yet)
+	double       age { 0 };              // how long the contact has lasted before this step [s]
 	// The dashpots' forces of the previous step (on body 2; normal: along the normal): their dissipation over the step
 	// is the trapezoid of the previous and the new force times the step's velocity, which is what YADE's leapfrog
 	// integrator makes them do (the new force alone would count it with an error of first order in dt).
@@ -93,6 +101,7 @@ struct ContactHistory {
 // What a step of a contact did to the energy [J], for YADE's energy tracker.
 struct ContactEnergy {
 	double elastic { 0 };               // stored in the normal, shear and rolling springs after the step
+	double relaxation { 0 };            // taken out of the normal spring by the relaxation of its overlap (either sign)
 	double normalDamping { 0 };         // dissipated by the normal dashpot during the step (>= 0)
 	double shearDamping { 0 };          // by the shear dashpot
 	double friction { 0 };              // by Coulomb sliding

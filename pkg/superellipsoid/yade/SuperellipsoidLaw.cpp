@@ -134,6 +134,7 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	phys->linear                 = linear;
 	phys->rollingFriction        = rollingFriction;
 	phys->rollingDamping         = rollingDamping;
+	phys->overlapRelaxation      = overlapRelaxation;
 	if (linear) {
 		phys->linearNormalStiffness = normalStiffness;
 		phys->linearShearStiffness  = shearStiffnessRatio * normalStiffness;
@@ -164,7 +165,8 @@ namespace {
 		p.dampingShear    = phys.dampingShear;
 		p.friction        = phys.tangensOfFrictionAngle;
 		p.rollingFriction = phys.rollingFriction;
-		p.rollingDamping  = phys.rollingDamping;
+		p.rollingDamping    = phys.rollingDamping;
+		p.overlapRelaxation = phys.overlapRelaxation;
 		return p;
 	}
 
@@ -177,6 +179,7 @@ namespace {
 		h.normal            = { phys.elasticOverlap, phys.forceCoefficient, phys.forceExponent, phys.stiffnessRadius };
 		h.shearStiffness    = phys.ks;
 		h.rollingStiffness  = phys.rollingStiffness;
+		h.age               = phys.age;
 		if (phys.forceCoefficient > 0) { // the dashpots' parts of the previous step's forces
 			h.previousNormalDamping = phys.normalForce.norm() - h.normal.force();
 			h.previousShearDamping  = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
@@ -193,6 +196,7 @@ namespace {
 		phys.forceExponent     = h.normal.exponent;
 		phys.stiffnessRadius   = h.normal.radius;
 		phys.rollingStiffness  = h.rollingStiffness;
+		phys.age               = h.age;
 	}
 
 	// Work [J] that moving bodies which the integrator does not move by forces (walls, facets turned by a
@@ -268,9 +272,9 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 }
 
 namespace {
-	enum EnergyTerm { elasticTerm, normalDampingTerm, shearDampingTerm, frictionTerm, rollingTerm, boundaryTerm, energyTerms };
+	enum EnergyTerm { elasticTerm, normalDampingTerm, shearDampingTerm, frictionTerm, rollingTerm, relaxationTerm, boundaryTerm, energyTerms };
 	const char* const energyNames[energyTerms]
-	        = { "elastPotential", "normDampDissip", "shearDampDissip", "plastDissip", "rollDissip", "boundaryWork" };
+	        = { "elastPotential", "normDampDissip", "shearDampDissip", "plastDissip", "rollDissip", "overlapRelaxation", "boundaryWork" };
 }
 
 void ContactEnergyTracker::lookUpIds(Scene& scene)
@@ -291,8 +295,8 @@ void ContactEnergyTracker::lookUpIds(Scene& scene)
 void ContactEnergyTracker::add(Scene& scene, const sqmath::ContactEnergy& e)
 {
 	lookUpIds(scene);
-	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling };
-	for (int t = 0; t <= rollingTerm; ++t)
+	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling, e.relaxation };
+	for (int t = 0; t <= relaxationTerm; ++t)
 		if (values[t] != 0 || t == elasticTerm) scene.energy->energies.add(ids[t], values[t]);
 }
 

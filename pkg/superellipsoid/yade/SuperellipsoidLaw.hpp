@@ -33,9 +33,11 @@ public:
 		((Real, dampingShear, 0, , "Tangential damping ratio beta_s [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (0: none)."))
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] (set by the Ip2)."))
+		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, , "Contact durations over which elasticOverlap relaxes to the geometric overlap [-] (set by the Ip2)."))
 		((Vector3r, elasticShearForce, Vector3r::Zero(), , "Elastic part of the shear force on body 2 [N] (history)."))
 		((Vector3r, rollingMoment, Vector3r::Zero(), , "Spring part of the rolling resistance moment on body 2 [N m] (history)."))
 		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
+		((Real, age, 0, , "How long the contact has lasted [s]."))
 		((Real, elasticOverlap, 0, , "Overlap of the elastic normal spring [m] (history): advanced every step by the relative normal velocity at the contact point, so that the spring's energy changes by exactly the work of its force, and rescaled at the same stored energy when the stiffness changes; equal to the geometric overlap for spheres. <= 0: no elastic force."))
 		((Real, forceCoefficient, 0, , "Coefficient K of the normal spring F = K elasticOverlap^forceExponent [N/m^forceExponent] (Hertz: 4/3 E* sqrt(R*))."))
 		((Real, forceExponent, 1.5, , "Exponent of the normal spring [-]: 1.5 (Hertz), 1 between flat faces and for the linear law."))
@@ -71,6 +73,7 @@ public:
 		((Real, shearStiffnessRatio, 0.5, , "ks/kn of the linear model [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (elastic-plastic spring-dashpot of Ai et al. 2011, model C: k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n); 0 disables it."))
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
+		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, , "Once a super-ellipsoid contact has lasted two contact durations t_c = pi sqrt(m* / k_n), its elastic overlap (:yref:`SuperellipsoidPhys.elasticOverlap`) relaxes to the geometric overlap at the rate dt / (overlapRelaxation t_c) [-]: a collision keeps its energy, while a contact that lasts and whose Hertz radius keeps changing (a blocky particle rocking on its rounded edges) cannot drift away from the geometry; the energy this takes out of (or puts into) the springs is booked in O.energy as overlapRelaxation. <= 0: never (energy exact, the overlaps may drift apart)."))
 		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (e.g. :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution for YADE's ScGeom functors); None (as in ``engines()``): such contacts are an error."))
 	);
 	// clang-format on
@@ -108,8 +111,8 @@ private:
 };
 
 // Adds each contact's energy terms to YADE's energy tracker (O.energy) under YADE's names: elastPotential (stored in the
-// contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding), rollDissip (rolling resistance)
-// and boundaryWork (minus the work of walls and facets moved kinematically, as gravWork). Safe inside the interaction
+// contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding), rollDissip (rolling resistance),
+// overlapRelaxation (what the relaxation of elastic overlaps took out of the springs) and boundaryWork (minus the work of walls and facets moved kinematically, as gravWork). Safe inside the interaction
 // loop: the names' ids are looked up once per step, serially.
 class ContactEnergyTracker {
 public:
@@ -119,7 +122,7 @@ public:
 private:
 	void               lookUpIds(Scene& scene);
 	std::atomic<long>  lookedUpAt { -1 }; // the step whose ids are valid (O.energy.clear() forgets the names)
-	std::array<int, 6> ids {};
+	std::array<int, 7> ids {};
 };
 
 // Per-thread counts of the contacts a law met in the last interaction loop, in all and in the first piece of the loop's
