@@ -47,7 +47,9 @@ def engines(
 	    fewer potential pairs for the interaction loop to visit each step while the collider runs more often: with the
 	    rotation margin of 0.02 rad the super-ellipsoids' flowing bed keeps half as many and runs 0.8x as long, with the
 	    collider at about 1 % of the step; spheres gain nothing below 0.1 and clumps lose (README, Performance).
-	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, NewtonIntegrator]; the collider
+	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, SuperellipsoidIntegrator]
+	    (YADE's NewtonIntegrator with a symplectic rotation of aspherical bodies and their right kinetic energy in
+	    ``O.energy``, which every contact feeds when ``O.trackEnergy`` is set); the collider
 	    is labelled ``collider`` (as in YADE's default engines, and as yade.mpy expects: see :func:`prepareForMpy`), the
 	    loop ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
 

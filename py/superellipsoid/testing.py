@@ -152,6 +152,20 @@ FIGURES = {'packing': ['packing-bed.png'], 'drum': ['drum-bed.png'], 'hopper': [
 """The figures each scenario script writes beside result.json (besides a plot per CSV series)."""
 
 
+ENERGY_BALANCE = 0.01
+"""Largest change of O.energy.total() over a scenario run, relative to the external work (gravity's, the drum's) [-]:
+the issue on energy asks for 1 %; measured 0.1 % for a poured bed of 60 prolate ellipsoids (the leapfrog integrator's
+own bookkeeping error, first order in dt)."""
+
+
+def checkEnergyBalance(name, measured):
+	"""Check a scenario's result.json energy balance (scenario.energyBalance): |imbalance| <= ENERGY_BALANCE."""
+	energy = measured['energy']
+	print("%s: O.energy.total() changed by %.2e of the external work %.3g J" % (name, energy['imbalance'], energy['externalWork']))
+	check(energy['externalWork'] > 0, "%s: no external work in the energy balance %r" % (name, energy))
+	check(abs(energy['imbalance']) <= ENERGY_BALANCE, "%s: O.energy.total() changed by %.3g of the external work (terms %r)" % (name, energy['imbalance'], energy['terms']))
+
+
 def checkPictures(script, out):
 	"""The run in `out` saved its final scene (a gzip file) and wrote its scenario's figures: PNG images that are not
 	blank (more than a handful of distinct colours)."""

@@ -8,9 +8,8 @@
 # (b) elastic (restitution 1), frictionless collisions of rotated, spinning ellipsoids and super-ellipsoids without
 #     gravity: linear momentum and angular momentum about a fixed point (sum m r x v + spin) are conserved to
 #     round-off (spin = state.angMom, which YADE's aspherical integrator advances; R I R^T w, which it keeps to O(dt)
-#     only, to 1e-3), no Newton failure; the kinetic energy is conserved to first order in the overlap only (the
-#     deepest-point force is not conservative): < 1e-3 (ellipsoids) and 3e-3 (super-ellipsoids) at E = 1e9 Pa, < 3 %
-#     at E = 1e7 Pa, and falling with the overlap.
+#     only, to 1e-3), no Newton failure; the kinetic energy is conserved within 2e-4 at E = 1e7 and 1e9 Pa (the
+#     energy-consistent law; checkContactEnergy has the full study).
 O.reset()
 
 from superellipsoid.testing import check
@@ -147,7 +146,8 @@ def _seEllipsoidsCheck():
 			P += m * v
 			L += m * np.cross(r, v) + np.array(s.angMom)
 			Lw += m * np.cross(r, v) + J @ w
-			K += 0.5 * m * v @ v + 0.5 * w @ J @ w
+			localSpin = Rm.T @ np.array(s.angMom)
+			K += 0.5 * m * v @ v + 0.5 * float(np.sum(localSpin**2 / np.array(s.inertia)))
 		return P, L, Lw, K
 
 	pairsB = [  # hl1, si1, hl2, si2
@@ -213,20 +213,15 @@ def _seEllipsoidsCheck():
 			# YADE's aspherical leapfrog keeps angMom exactly but R I R^T w only to O(dt) (also without contacts)
 			check(dLw < 1e-3, "%s: angular momentum (with R I R^T w) changed by %g (relative)" % (where, dLw))
 			check(st['failures'] == 0, "%s: Newton failures %r" % (where, st))
-	# Kinetic energy: the deepest-point contact (force along the normal, acting at the midpoint of the deepest points,
-	# Hertz radius from the local curvatures) is not the gradient of a potential, so an elastic collision conserves K
-	# only to first order in delta/size (independent of dt). Required: |dK|/K < 1e-3 at small overlaps (E = 1e9 Pa)
-	# for the ellipsoids and 3e-3 for the super-ellipsoids, and an error that falls with the overlap.
+	# Kinetic energy (rotational from state.angMom): the energy-consistent law returns it at both stiffnesses; measured
+	# |dK|/K = 1.5e-4 and 1.3e-4 for the ellipsoids (24 steps per contact: the integrator's second-order error), 1e-5
+	# for the super-ellipsoids; 100 random pairs of checkContactEnergy within 1.3e-4 at 50 steps per contact. Before it (a force from the
+	# geometric overlap and the radius of the moment), the error was of the order of delta/size: 7e-4 at 1 % overlap.
 	for k in range(len(pairsB)):
-		(dK7, r7), (dK9, r9) = energyErrors[(k, 1e7)], energyErrors[(k, 1e9)]
-		tol = 1e-3 if k == 0 else 3e-3
-		where = "elastic collision %r/%r" % (pairsB[k][1], pairsB[k][3])
-		check(abs(dK9) < tol, "%s, E = 1e9 Pa (delta/size %.3g): kinetic energy changed by %g (relative), tolerance %g" % (where, r9, dK9, tol))
-		check(abs(dK7) < 0.03, "%s, E = 1e7 Pa (delta/size %.3g): kinetic energy changed by %g (relative)" % (where, r7, dK7))
-		check(
-		        abs(dK9) < 0.6 * abs(dK7),
-		        "%s: the energy error does not fall with the overlap: %g at delta/size %.3g, %g at %.3g" % (where, dK7, r7, dK9, r9)
-		)
+		for young in (1e7, 1e9):
+			dK, ratio = energyErrors[(k, young)]
+			where = "elastic collision %r/%r, E = %g Pa (delta/size %.3g)" % (pairsB[k][1], pairsB[k][3], young, ratio)
+			check(abs(dK) < 2e-4, "%s: kinetic energy changed by %g (relative), tolerance 2e-4" % (where, dK))
 
 	check(not failures, "aligned pairs: %d failures:\n" % len(failures) + "\n".join(failures))
 

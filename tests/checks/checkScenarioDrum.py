@@ -7,6 +7,9 @@
 #     within TORQUE_BALANCE; the fitted surface angle and the centroid angle agree within ANGLE_METHODS;
 # (c) the elongated particles have a larger dynamic angle of repose than the spheres (bed centroid angle), by at least
 #     ANGLE_GAIN (interlocking of elongated particles, You & Zhao 2018 and the drum literature);
+# (e) energy: in (a), (b) and a drum of 3-sphere clumps of aspect 2, O.energy.total() (kinetic, elastic, dissipated,
+#     the work of gravity and of the turning drum's facets, boundaryWork) stays constant from the start of the rotation
+#     within ENERGY_BALANCE of that external work (testing.checkEnergyBalance);
 # (d) impossible inputs (fill > 1, a drum narrower than 5 particle lengths, --particles) exit non-zero with a message
 #     before any simulation.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioDrum.py
@@ -15,7 +18,7 @@ import math
 import os
 import tempfile
 
-from superellipsoid.testing import check, checkRefused, runScenarioJobs, scenarioScript, slowCheck
+from superellipsoid.testing import check, checkEnergyBalance, checkRefused, runScenarioJobs, scenarioScript, slowCheck
 
 DRUM = scenarioScript('drum.py')
 REDUCED = ['--drum-diameter', '0.08', '--drum-length', '0.03', '--fill', '0.4', '--young', '1e6', '--revolutions', '0.5', '--max-startup', '1.5']
@@ -65,10 +68,12 @@ def _halvesAndAllowedDrift(folder, name):
 def _drumCheck():
 	folder = tempfile.mkdtemp(prefix='checkScenarioDrum')
 	checkRefused(DRUM, BAD_INPUT, folder)
-	results = runScenarioJobs(
-	        DRUM, {name: (REDUCED + ['--aspect', aspect, '--out', name], {}) for name, aspect in (('spheres', '1'), ('prolate', '2'))}, folder
-	)
-	measured = {name: result['measured'] for name, result in results.items()}
+	jobs = {name: (REDUCED + ['--aspect', aspect, '--out', name], {}) for name, aspect in (('spheres', '1'), ('prolate', '2'))}
+	jobs['clumps'] = (REDUCED + ['--aspect', '2', '--model', 'ms', '--spheres', '3', '--out', 'clumps'], {})
+	results = runScenarioJobs(DRUM, jobs, folder)
+	for name, result in results.items():
+		checkEnergyBalance("checkScenarioDrum: %s" % name, result['measured'])
+	measured = {name: results[name]['measured'] for name in ('spheres', 'prolate')}
 	for name, m in measured.items():
 		startup = _startupAngles(folder, name)
 		print(

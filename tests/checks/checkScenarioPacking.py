@@ -9,13 +9,16 @@
 #     readParamsFromTable) gives the same result.json (inputs, measured, steps) as the same run through the options;
 # (d) a tiny run whose central region is empty (wall layer wider than half the container) writes strict JSON (every
 #     result.json here is read refusing NaN) with the central quantities null and their reason under 'undefined',
-#     and prints that reason instead of a bare nan.
+#     and prints that reason instead of a bare nan;
+# (e) energy: in the runs of (a), (b) and a bed of 3-sphere clumps, YADE's O.energy.total() (kinetic, elastic,
+#     dissipated, gravity's work) stays constant through pouring, impacts and settling within ENERGY_BALANCE of the
+#     work done by gravity (testing.checkEnergyBalance).
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioPacking.py
 import json
 import os
 import tempfile
 
-from superellipsoid.testing import check, runScenarioJobs, scenarioScript, slowCheck
+from superellipsoid.testing import check, checkEnergyBalance, runScenarioJobs, scenarioScript, slowCheck
 
 PACKING = scenarioScript('packing.py')
 BAND = (0.55, 0.64)
@@ -41,7 +44,11 @@ def _tinyJobs(folder):
 
 def _packingCheck():
 	folder = tempfile.mkdtemp(prefix='checkScenarioPacking')
-	jobs = {'spheres': (BED + ['--aspect', '1', '--out', 'spheres'], {}), 'prolate': (BED + ['--aspect', '1.75', '--out', 'prolate'], {})}
+	jobs = {
+	        'spheres': (BED + ['--aspect', '1', '--out', 'spheres'], {}),
+	        'prolate': (BED + ['--aspect', '1.75', '--out', 'prolate'], {}),
+	        'clumps': (['--particles', '120', '--width', '5', '--max-time', '1.5', '--aspect', '1.75', '--model', 'ms', '--spheres', '3', '--out', 'clumps'], {})
+	}
 	jobs.update(_tinyJobs(folder))
 	results = runScenarioJobs(PACKING, jobs, folder)
 	spheres, prolate = results['spheres']['measured'], results['prolate']['measured']
@@ -55,10 +62,11 @@ def _packingCheck():
 	                prolate['settled'], prolate['settleTime']
 	        )
 	)
-	for name in ('spheres', 'prolate'):
+	for name in ('spheres', 'prolate', 'clumps'):
 		measured = results[name]['measured']
 		check(measured['settled'], "the %s bed did not settle within the time limit" % name)
 		check(measured['escaped'] == 0, "%d %s particles left the container" % (measured['escaped'], name))
+		checkEnergyBalance("checkScenarioPacking: %s" % name, measured)
 	check(
 	        BAND[0] <= spheres['packingFractionCentral'] <= BAND[1],
 	        "sphere-limit central packing fraction %.4f outside the random-packing band %s" % (spheres['packingFractionCentral'], BAND)

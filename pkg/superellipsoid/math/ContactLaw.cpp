@@ -116,10 +116,10 @@ namespace {
 
 	double springEnergy(const Vec3& force, double stiffness) { return stiffness > 0 ? 0.5 * force.squaredNorm() / stiffness : 0; }
 
-	// A tangential spring (shear force or rolling moment) whose stiffness changed from `before` to `after`: rescaled to the
-	// same stored energy (a change of stiffness does no work); a spring without stiffness left holds nothing. Returns the
-	// energy that was lost that way [J].
-	double restiffen(Vec3& spring, double before, double after)
+	// A tangential spring (shear force or rolling moment) whose stiffness changed from `before` to `after` keeps its force
+	// (incremental Mindlin, as YADE's Hertz-Mindlin); its stored energy changes by what `change` gets (before - after).
+	// A spring without stiffness left holds nothing: what it held is returned as lost [J].
+	double restiffen(Vec3& spring, double before, double after, double& change)
 	{
 		if (!(before > 0) || after == before) return 0;
 		if (!(after > 0)) {
@@ -127,7 +127,7 @@ namespace {
 			spring.setZero();
 			return lost;
 		}
-		spring *= std::sqrt(after / before);
+		change += springEnergy(spring, before) - springEnergy(spring, after);
 		return 0;
 	}
 
@@ -140,7 +140,7 @@ namespace {
 		const double kr        = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.hertzRadius * k.hertzRadius;
 		const double maxMoment = p.rollingFriction * k.hertzRadius * normalForce;
 		Vec3&        spring    = history.rollingMoment;
-		energy.rolling += restiffen(spring, history.rollingStiffness, kr);
+		energy.rolling += restiffen(spring, history.rollingStiffness, kr, energy.stiffnessChange);
 		history.rollingStiffness = kr;
 		spring -= kr * rolling * k.dt;
 		if (spring.norm() > maxMoment) {
@@ -187,7 +187,7 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	const double ks = p.model == NormalModel::linear ? p.shearStiffness : 8 * p.effectiveShear * std::sqrt(k.contactRadius * std::max(0.0, spring.overlap));
 	out.shearStiffness = ks;
 	Vec3& shear        = history.elasticShearForce;
-	energy.friction += restiffen(shear, history.shearStiffness, ks);
+	energy.friction += restiffen(shear, history.shearStiffness, ks, energy.stiffnessChange);
 	history.shearStiffness = ks;
 	const Vec3 start       = shear; // the elastic force at the step's start
 	shear -= ks * vs * k.dt;

@@ -71,7 +71,9 @@ struct ContactKinematics {
 // Energy consistency: the overlap advances by the relative normal velocity at the contact point, -v.n dt, so that the
 // spring's energy changes by exactly the work of its force on the bodies whatever the normal and the contact point do;
 // when the geometry's Hertz radius or exponent changes (the contact moved over the surfaces, or a flat face's bound), the
-// spring is remade at the same stored energy (the overlap rescaled), so that no change of stiffness does work.
+// spring is remade at the same stored energy (the overlap rescaled), so that no change of stiffness does work. The
+// tangential springs are incremental (YADE's Hertz-Mindlin): the energy their stiffness changes put in or take out is
+// reported (ContactEnergy::stiffnessChange).
 struct NormalSpring {
 	double overlap { 0 };     // elastic overlap [m]; <= 0: no force
 	double coefficient { 0 }; // [N / m^exponent]
@@ -102,6 +104,7 @@ struct ContactHistory {
 struct ContactEnergy {
 	double elastic { 0 };               // stored in the normal, shear and rolling springs after the step
 	double relaxation { 0 };            // taken out of the normal spring by the relaxation of its overlap (either sign)
+	double stiffnessChange { 0 };       // taken out of the tangential springs by changes of their stiffness (either sign)
 	double normalDamping { 0 };         // dissipated by the normal dashpot during the step (>= 0)
 	double shearDamping { 0 };          // by the shear dashpot
 	double friction { 0 };              // by Coulomb sliding

@@ -520,6 +520,15 @@ ContactPoint superellipsoidPlane(const ShapeParams& s, const Pose& p, const Vec3
 	return c;
 }
 
+namespace {
+	ContactPoint noContactHere()
+	{
+		ContactPoint none;
+		none.depth = noContactDepth;
+		return none;
+	}
+}
+
 ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const Vec3& v0, const Vec3& v1, const Vec3& v2, unsigned coplanarEdges)
 {
 	// Q = the triangle point deepest in the particle = minimiser of the convex psi over the triangle. The minimiser over
@@ -527,7 +536,7 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 	// on an edge (or vertex) whose opposite barycentric coordinate is negative there.
 	const Vec3   faceNormal  = (v1 - v0).cross(v2 - v0);
 	const double longestEdge = std::max({ (v1 - v0).norm(), (v2 - v1).norm(), (v0 - v2).norm() });
-	if (!(faceNormal.norm() > 1e-12 * longestEdge * longestEdge)) return ContactPoint {}; // sliver: its neighbours' edges act
+	if (!(faceNormal.norm() > 1e-12 * longestEdge * longestEdge)) return noContactHere(); // sliver: its neighbours' edges act
 	const Mat3  R    = p.orientation.toRotationMatrix();
 	const Vec3& c    = p.position;
 	Vec3        side = faceNormal.normalized(); // towards the particle centre
@@ -564,7 +573,7 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 		else if (!(bary[k] >= 0))
 			inside = false;
 	}
-	if (inside) return faceClaimed ? contactWithDeepestPoint(s, p, R, planeMin, side) : ContactPoint {};
+	if (inside) return faceClaimed ? contactWithDeepestPoint(s, p, R, planeMin, side) : noContactHere();
 
 	const Vec3   local[3]  = { R.transpose() * (v0 - c), R.transpose() * (v1 - c), R.transpose() * (v2 - c) };
 	const Vec3   localMin  = R.transpose() * (planeMin - c);
@@ -595,7 +604,7 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 		const double descent = -g.dot(into) / into.norm();
 		claimed              = claimed && (std::abs(descent) <= 1e-12 * g.norm() ? ownsTies(k) : descent > 0);
 	}
-	return claimed ? contactWithDeepestPoint(s, p, R, c + R * best, side) : ContactPoint {};
+	return claimed ? contactWithDeepestPoint(s, p, R, c + R * best, side) : noContactHere();
 }
 
 namespace {

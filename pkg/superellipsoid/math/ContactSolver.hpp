@@ -4,6 +4,7 @@
 #pragma once
 #include "HertzContact.hpp"
 #include "SuperellipsoidGeometry.hpp"
+#include <limits>
 
 namespace sqmath {
 
@@ -24,6 +25,10 @@ struct PairWarmStart {
 	Vec3 local1 { 0, 0, 0 }; // deepest point of body 1, in body 1's local frame
 	Vec3 local2 { 0, 0, 0 }; // deepest point of body 2, in body 2's local frame
 };
+
+// Depth of a contact point that a boundary does not make at all (a facet whose coplanar neighbour takes the contact, a
+// sliver facet): an existing contact ends at once, its history passed on to the neighbour.
+constexpr double noContactDepth = -std::numeric_limits<double>::infinity();
 
 struct ContactPoint {
 	bool overlapping { false };      // depth > 0

@@ -353,6 +353,10 @@ namespace {
 	        const shared_ptr<Interaction>& c)
 	{
 		if (!contact.overlapping && !c->isReal() && !force) return false;
+		if (contact.depth == sqmath::noContactDepth) { // no contact here at all: an existing one ends (the law removes it)
+			if (c->geom) static_cast<SuperellipsoidGeom&>(*c->geom).penetrationDepth = contact.depth;
+			return c->isReal();
+		}
 		// The boundary is flat: the radii depend on the particle's point only.
 		const sqmath::Vec3       local = pose.orientation.conjugate() * (contact.point2 - pose.position);
 		const auto               kept = keptRadii(c, sqmath::Vec3::Zero(), local, functor.hertzRadiiTolerance * particle.params.halfLengths.minCoeff());

@@ -67,13 +67,20 @@ namespace {
 	}
 
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
-	// contact crossed their shared edge): same plane, so the tangential history carries over as it is.
+	// contact crossed their shared edge): same plane, so the springs carry over as they are.
 	void inheritCoplanarHistory(
 	        const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidPhys& phys)
 	{
 		if (const auto* before = previous.coplanarFacetContact(particle, facet, geom.normal)) {
 			phys.elasticShearForce = before->elasticShearForce;
 			phys.rollingMoment     = before->rollingMoment;
+			phys.elasticOverlap    = before->elasticOverlap;
+			phys.forceCoefficient  = before->forceCoefficient;
+			phys.forceExponent     = before->forceExponent;
+			phys.stiffnessRadius   = before->stiffnessRadius;
+			phys.ks                = before->ks;
+			phys.rollingStiffness  = before->rollingStiffness;
+			phys.age               = before->age;
 		}
 	}
 
@@ -216,9 +223,10 @@ namespace {
 
 bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* interaction)
 {
-	auto&                   geom = static_cast<SuperellipsoidGeom&>(*ig);
-	auto&                   phys = static_cast<SuperellipsoidPhys&>(*ip);
-	const shared_ptr<Body>& b1   = Body::byId(interaction->getId1(), scene);
+	auto& geom = static_cast<SuperellipsoidGeom&>(*ig);
+	auto& phys = static_cast<SuperellipsoidPhys&>(*ip);
+	if (geom.penetrationDepth == sqmath::noContactDepth) return false; // a coplanar facet took the contact over
+	const shared_ptr<Body>& b1 = Body::byId(interaction->getId1(), scene);
 	const shared_ptr<Body>& b2   = Body::byId(interaction->getId2(), scene);
 	// Flag first: once set, the rest of the loop skips the shape test (a dynamic_cast per contact).
 	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByBookkeeper(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
@@ -272,9 +280,19 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 }
 
 namespace {
-	enum EnergyTerm { elasticTerm, normalDampingTerm, shearDampingTerm, frictionTerm, rollingTerm, relaxationTerm, boundaryTerm, energyTerms };
-	const char* const energyNames[energyTerms]
-	        = { "elastPotential", "normDampDissip", "shearDampDissip", "plastDissip", "rollDissip", "overlapRelaxation", "boundaryWork" };
+	enum EnergyTerm {
+		elasticTerm,
+		normalDampingTerm,
+		shearDampingTerm,
+		frictionTerm,
+		rollingTerm,
+		relaxationTerm,
+		stiffnessTerm,
+		boundaryTerm,
+		energyTerms
+	};
+	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip",    "shearDampDissip",          "plastDissip",
+		                                       "rollDissip",     "overlapRelaxation", "tangentialStiffnessChange", "boundaryWork" };
 }
 
 void ContactEnergyTracker::lookUpIds(Scene& scene)
@@ -295,8 +313,8 @@ void ContactEnergyTracker::lookUpIds(Scene& scene)
 void ContactEnergyTracker::add(Scene& scene, const sqmath::ContactEnergy& e)
 {
 	lookUpIds(scene);
-	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling, e.relaxation };
-	for (int t = 0; t <= relaxationTerm; ++t)
+	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling, e.relaxation, e.stiffnessChange };
+	for (int t = 0; t <= stiffnessTerm; ++t)
 		if (values[t] != 0 || t == elasticTerm) scene.energy->energies.add(ids[t], values[t]);
 }
 
@@ -417,7 +435,18 @@ void ContactBookkeeper::recordContacts(PreviousContacts& record) const
 		if (b1->isClumpMember() || b2->isClumpMember()) record.addStiffness(massCarrier(b1, scene).id, massCarrier(b2, scene).id, phys->kn);
 		if (dynamic_cast<const Facet*>(b1->shape.get()))
 			record.addFacetContact(
-			        b2->id, { b1->id, static_cast<const SuperellipsoidGeom&>(*I->geom).normal, phys->elasticShearForce, phys->rollingMoment });
+			        b2->id,
+			        { b1->id,
+			          static_cast<const SuperellipsoidGeom&>(*I->geom).normal,
+			          phys->elasticShearForce,
+			          phys->rollingMoment,
+			          phys->elasticOverlap,
+			          phys->forceCoefficient,
+			          phys->forceExponent,
+			          phys->stiffnessRadius,
+			          phys->ks,
+			          phys->rollingStiffness,
+			          phys->age });
 	}
 }
 

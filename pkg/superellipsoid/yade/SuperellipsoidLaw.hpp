@@ -85,9 +85,11 @@ REGISTER_SERIALIZABLE(Ip2_FrictMat_FrictMat_SuperellipsoidPhys);
 // facets (shear history handed over when a flat contact passes to a coplanar neighbour facet).
 class PreviousContacts {
 public:
+	// The springs of a particle's contact with a facet, as a contact that continues on a coplanar neighbour takes them.
 	struct FacetContact {
 		Body::id_t facet;
 		Vector3r   normal, elasticShearForce, rollingMoment;
+		Real       elasticOverlap, forceCoefficient, forceExponent, stiffnessRadius, ks, rollingStiffness, age;
 	};
 	explicit PreviousContacts(long iter)
 	        : iter(iter)
@@ -112,7 +114,8 @@ private:
 
 // Adds each contact's energy terms to YADE's energy tracker (O.energy) under YADE's names: elastPotential (stored in the
 // contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding), rollDissip (rolling resistance),
-// overlapRelaxation (what the relaxation of elastic overlaps took out of the springs) and boundaryWork (minus the work of walls and facets moved kinematically, as gravWork). Safe inside the interaction
+// overlapRelaxation (what the relaxation of elastic overlaps took out of the springs), tangentialStiffnessChange (what
+// the changes of the tangential springs' stiffness took out of them) and boundaryWork (minus the work of walls and facets moved kinematically, as gravWork). Safe inside the interaction
 // loop: the names' ids are looked up once per step, serially.
 class ContactEnergyTracker {
 public:
@@ -122,7 +125,7 @@ public:
 private:
 	void               lookUpIds(Scene& scene);
 	std::atomic<long>  lookedUpAt { -1 }; // the step whose ids are valid (O.energy.clear() forgets the names)
-	std::array<int, 7> ids {};
+	std::array<int, 8> ids {};
 };
 
 // Per-thread counts of the contacts a law met in the last interaction loop, in all and in the first piece of the loop's
@@ -167,7 +170,13 @@ public:
 		"group has the requested restitution. A new contact of a particle with a facet takes over the shear history of its "
 		"contact with a coplanar neighbour facet at the previous step (a flat contact crossing a shared edge). The total force acts at "
 		":yref:`SuperellipsoidGeom.contactPoint`: each body receives branch x force as torque, the normal force included. "
-		"Contacts whose overlap vanished are removed.");
+		"Energy consistency: the normal force comes from an elastic spring whose overlap (:yref:`SuperellipsoidPhys.elasticOverlap`) "
+		"advances with the relative normal velocity at the contact point and is remade at the same stored energy when the Hertz "
+		"radius changes, so that an elastic collision returns the energy it took (spheres use the geometric overlap itself, an "
+		"exact potential); the tangential springs are incremental, as YADE's Hertz-Mindlin. With ``O.trackEnergy`` every "
+		"contact feeds ``O.energy``: elastPotential, normDampDissip, shearDampDissip, plastDissip, rollDissip, overlapRelaxation, "
+		"tangentialStiffnessChange and boundaryWork (minus the work of walls and facets moved kinematically). "
+		"A contact is removed when the bodies parted and its spring is released.");
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin);
