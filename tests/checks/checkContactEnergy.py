@@ -8,17 +8,18 @@
 #     spheres, ellipsoids of aspect 0.5-3, rounded cubes (s1, s2 from 2, 3, 4, 6) and their mix, 3 seeds each, run for
 #     25 collisions per particle: the energy (kinetic + elastic, from O.energy) changes by at most 0.2 % or 3x the sphere
 #     gas's change in the same seed, whichever is larger; linear momentum conserved to round-off (1e-12 of sum m |v|);
-#     the rotational share of the kinetic energy near equipartition (0.3-0.6: 0.36-0.52 measured over the
+#     the rotational share of the kinetic energy near equipartition (0.3-0.6: 0.34-0.49 measured over the
 #     aspherical gases after 25 collisions, 1/2 at equilibrium); the mixed gas of seed 1 again at dt/4 changes its
-#     energy less (the error converges); O.energy.total() equals kinetic + elastic (nothing dissipated: to 1e-7 of the
-#     initial energy, the round-off of the dashpots' forces, measured 1e-9), and its kinetic
+#     energy less (the error converges); O.energy books no dissipation (below 1e-7 of the initial energy: the round-off
+#     of the dashpots' forces, measured 1e-9), and its kinetic
 #     energy equals the bodies' (YADE's NewtonIntegrator weighs an aspherical body's spin wrongly, see
 #     SuperellipsoidIntegrator);
 # (c) the mixed gas with friction 0.5 and rolling resistance 0.1 (restitution 1): its mechanical energy never grows
 #     (every sample within 2e-4 of the lowest energy before it: the integration noise of the elastic gases) and
 #     O.energy.total() stays within 1e-3 of the initial energy: what is lost is booked as friction and rolling
 #     dissipation.
-# Measured before this law (README, Energy): binary collisions of s = 4, 6 gained up to 5.1 % and 12.4 %, the mixed gas 25 %.
+# Measured: binary collisions within 0.013 % (0.0007 % at dt/4); gases within 0.06 % (README, Energy). Before this law
+# the binary collisions were off by up to +23 % / -14 %, the mixed gas by +25 %.
 import math
 
 O.reset()
@@ -104,9 +105,10 @@ def _seEnergyCheck():
 		aspect = rng.uniform(0.5, 3)
 		return (r * aspect**(2 / 3.0), r / aspect**(1 / 3.0), r / aspect**(1 / 3.0)), indices
 
-	def gas(kind, seed, dtFactor=1.0, friction=0.0, rollingFriction=0.0, collisions=25, n=150, fraction=0.1):
-		"""Run a gas; return (energy change / initial, momentum change / sum m|v|, rotational share, total() change /
-		initial, largest growth of the mechanical energy over its running minimum / initial)."""
+	def gas(kind, seed, dtFactor=1.0, friction=0.0, rollingFriction=0.0, collisions=25, n=150, fraction=0.1, total0=None):
+		"""Run a gas; return (energy change / initial, momentum change / sum m|v|, rotational share, O.energy's
+		dissipation / initial, largest growth of the mechanical energy over its running minimum / initial); `total0`, a
+		list, receives O.energy.total() at the start."""
 		rng = random.Random(seed)
 		newScene(friction, rollingFriction)
 		O.periodic = True
@@ -130,7 +132,9 @@ def _seEnergyCheck():
 			terms = dict(O.energy.items())  # elastPotential appears with the first contact
 			return terms['kinetic'] + terms.get('elastPotential', 0.0)
 
-		energy0, total0 = mechanical(), O.energy.total()
+		energy0 = mechanical()
+		if total0 is not None:
+			total0.append(O.energy.total())
 		lowest, growth, seen, last = energy0, 0.0, 0, set()
 		while seen < collisions * n / 2:
 			O.run(49, True)
@@ -147,19 +151,17 @@ def _seEnergyCheck():
 		momentum = sum((O.bodies[i].state.mass * O.bodies[i].state.vel for i in ids), Vector3.Zero)
 		translational = sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in ids)
 		kinetic = kineticEnergy(ids)
-		return (
-		        mechanical() / energy0 - 1, (momentum - momentum0).norm() / scale, 1 - translational / kinetic, (O.energy.total() - total0) / energy0,
-		        growth / energy0
-		)
+		dissipated = sum(v for k, v in O.energy.items() if k.endswith('Dissip'))
+		return mechanical() / energy0 - 1, (momentum - momentum0).norm() / scale, 1 - translational / kinetic, dissipated / energy0, growth / energy0
 
 	for seed in (1, 2, 3):
 		changes = {}
 		for kind in ('spheres', 'ellipsoids', 'cubes', 'mixed'):
-			change, momentum, share, total, growth = gas(kind, seed)
+			change, momentum, share, dissipated, growth = gas(kind, seed)
 			changes[kind] = change
 			print("%s gas, seed %d: energy %+.4f %%, momentum %.1e, rotational share %.3f" % (kind, seed, 100 * change, momentum, share))
 			check(momentum < 1e-12, "%s gas, seed %d: momentum changed by %g of sum m|v|" % (kind, seed, momentum))
-			check(abs(total - change) < 1e-7, "%s gas, seed %d: O.energy.total() moved by %g, kinetic + elastic by %g" % (kind, seed, total, change))
+			check(abs(dissipated) < 1e-7, "%s gas, seed %d: O.energy books %g of the energy as dissipated" % (kind, seed, dissipated))
 			if kind != 'spheres':
 				check(0.3 <= share <= 0.6, "%s gas, seed %d: rotational share %.3f far from equipartition (1/2)" % (kind, seed, share))
 			limit = max(2e-3, 3 * abs(changes['spheres']))
@@ -167,9 +169,16 @@ def _seEnergyCheck():
 		if seed == 1:
 			fine = gas('mixed', 1, dtFactor=0.25)[0]
 			print("mixed gas, seed 1, dt/4: energy %+.4f %%" % (100 * fine))
-			check(abs(fine) < 0.5 * abs(changes['mixed']), "mixed gas: %.4f %% at dt/4, %.4f %% at dt: no convergence" % (100 * fine, 100 * changes['mixed']))
+			# converged: half the error at dt, or below the gases' spread at dt/4 (1e-4: |changes| of 0.5e-4 to 1.2e-4
+			# at dt over the seeds, the sphere gas's included)
+			check(
+			        abs(fine) < max(0.5 * abs(changes['mixed']), 1e-4),
+			        "mixed gas: %.4f %% at dt/4, %.4f %% at dt: no convergence" % (100 * fine, 100 * changes['mixed'])
+			)
 
-	change, momentum, share, total, growth = gas('mixed', 1, friction=0.5, rollingFriction=0.1)
+	total0 = []
+	change, momentum, share, dissipated, growth = gas('mixed', 1, friction=0.5, rollingFriction=0.1, total0=total0)
+	total = O.energy.total() / total0[0] - 1
 	print("frictional mixed gas: energy %+.2f %%, largest growth %.1e, O.energy.total() %+.1e" % (100 * change, growth, total))
 	check(change < -0.05, "frictional gas: energy changed by only %.4f %%: friction does not act" % (100 * change))
 	check(growth <= 2e-4, "frictional gas: the mechanical energy grew by %g of the initial" % growth)

@@ -142,16 +142,17 @@ namespace {
 		Vec3&        spring    = history.rollingMoment;
 		energy.rolling += restiffen(spring, history.rollingStiffness, kr, energy.stiffnessChange);
 		history.rollingStiffness = kr;
+		const Vec3 start         = spring;
 		spring -= kr * rolling * k.dt;
-		if (spring.norm() > maxMoment) {
-			const Vec3 trial = spring;
-			spring *= maxMoment / spring.norm();
-			energy.rolling += kr > 0 ? spring.dot(trial - spring) / kr : 0;
-			return spring;
-		}
-		const double damping = 2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr);
-		energy.rolling += damping * rolling.squaredNorm() * k.dt;
-		return spring - damping * rolling;
+		Vec3 damping = Vec3::Zero();
+		if (spring.norm() > maxMoment) spring *= maxMoment / spring.norm();
+		else
+			damping = -2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr) * rolling;
+		// as for the shear force: minus the work on the bodies (trapezoid) minus the spring's gain, plus the dashpot's
+		energy.rolling += -0.5 * (start + spring).dot(rolling) * k.dt - (springEnergy(spring, kr) - springEnergy(start, kr))
+		        - 0.5 * (history.previousRollingDamping + damping).dot(rolling) * k.dt;
+		history.previousRollingDamping = damping;
+		return spring + damping;
 	}
 }
 

@@ -96,8 +96,9 @@ struct ContactHistory {
 	// The dashpots' forces of the previous step (on body 2; normal: along the normal): their dissipation over the step
 	// is the trapezoid of the previous and the new force times the step's velocity, which is what YADE's leapfrog
 	// integrator makes them do (the new force alone would count it with an error of first order in dt).
-	double previousNormalDamping { 0 };         // [N]
-	Vec3   previousShearDamping { 0, 0, 0 };    // [N]
+	double previousNormalDamping { 0 };          // [N]
+	Vec3   previousShearDamping { 0, 0, 0 };     // [N]
+	Vec3   previousRollingDamping { 0, 0, 0 };   // [N m]; the new one is left here
 };
 
 // What a step of a contact did to the energy [J], for YADE's energy tracker.

@@ -190,6 +190,7 @@ namespace {
 		if (phys.forceCoefficient > 0) { // the dashpots' parts of the previous step's forces
 			h.previousNormalDamping = phys.normalForce.norm() - h.normal.force();
 			h.previousShearDamping  = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
+			h.previousRollingDamping = toMath(geom.rotateTangential(phys.rollingDampingMoment));
 		}
 		return h;
 	}
@@ -204,6 +205,7 @@ namespace {
 		phys.stiffnessRadius   = h.normal.radius;
 		phys.rollingStiffness  = h.rollingStiffness;
 		phys.age               = h.age;
+		phys.rollingDampingMoment = toYade(h.previousRollingDamping);
 	}
 
 	// Work [J] that moving bodies which the integrator does not move by forces (walls, facets turned by a

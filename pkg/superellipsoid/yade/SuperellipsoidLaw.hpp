@@ -37,6 +37,7 @@ public:
 		((Vector3r, elasticShearForce, Vector3r::Zero(), , "Elastic part of the shear force on body 2 [N] (history)."))
 		((Vector3r, rollingMoment, Vector3r::Zero(), , "Spring part of the rolling resistance moment on body 2 [N m] (history)."))
 		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
+		((Vector3r, rollingDampingMoment, Vector3r::Zero(), , "Dashpot part of the rolling resistance moment on body 2 in the last step [N m]."))
 		((Real, age, 0, , "How long the contact has lasted [s]."))
 		((Real, elasticOverlap, 0, , "Overlap of the elastic normal spring [m] (history): advanced every step by the relative normal velocity at the contact point, so that the spring's energy changes by exactly the work of its force, and rescaled at the same stored energy when the stiffness changes; equal to the geometric overlap for spheres. <= 0: no elastic force."))
 		((Real, forceCoefficient, 0, , "Coefficient K of the normal spring F = K elasticOverlap^forceExponent [N/m^forceExponent] (Hertz: 4/3 E* sqrt(R*))."))
