@@ -58,7 +58,7 @@ def _seContactSaveLoadCheck():
 	O.run(K, True)
 	contacts = [I for I in O.interactions if I.isReal]
 	se = sum(1 for I in contacts if type(I.geom).__name__ == 'SuperellipsoidGeom')
-	sliding = sum(1 for I in contacts if type(I.phys).__name__ == 'SuperellipsoidPhys' and I.phys.elasticShearForce.norm() > 0)
+	sliding = sum(1 for I in contacts if isinstance(I.phys, SuperellipsoidPhys) and I.phys.elasticShearForce.norm() > 0)
 	check(se >= 8 and sliding >= 4, "too few active contacts to test: %d super-ellipsoid contacts, %d with shear history" % (se, sliding))
 	tmp = tempfile.mkdtemp(prefix='checkContactSaveLoad')
 	try:

@@ -65,6 +65,9 @@ bool allFinite(const ContactPoint& c)
 	return c.point1.allFinite() && c.point2.allFinite() && c.contactPoint.allFinite() && c.normal.allFinite() && std::isfinite(c.depth);
 }
 
+// Finite, or the "no contact here" of a facet whose coplanar neighbour takes the contact.
+bool finiteOrNone(const ContactPoint& c) { return c.depth == noContactDepth ? !c.overlapping : allFinite(c); }
+
 ContactPoint solveNew(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2)
 {
 	PairWarmStart warm;
@@ -704,9 +707,11 @@ TEST(Triangle, SplitRectangleReportsTheMergedFaceContactOnce)
 						const ContactPoint a0 = superellipsoidTriangle(q, p, v0, v1, v2), b0 = superellipsoidTriangle(q, p, v0, v2, v3);
 						const ContactPoint plane   = superellipsoidPlane(q, p, v0, up);
 						const ContactPoint& merged = psiAt(q, p, a0.point1) <= psiAt(q, p, b0.point1) ? a0 : b0;
-						ASSERT_TRUE(allFinite(a) && allFinite(b));
+						ASSERT_TRUE(finiteOrNone(a) && finiteOrNone(b));
 						ASSERT_EQ(a.overlapping + b.overlapping, merged.overlapping ? 1 : 0)
 						        << "k=" << k << " merged depth " << merged.depth;
+						if (merged.overlapping) // the other facet makes no contact at all: an existing one ends at once
+							ASSERT_EQ((a.depth == noContactDepth) + (b.depth == noContactDepth), 1) << "k=" << k;
 						if (!merged.overlapping) {
 							hadPrevious = false;
 							continue;

@@ -106,10 +106,10 @@ namespace {
 		NormalSpring probe = spring; // the stiffness of the deeper of the two overlaps sets the contact's duration
 		probe.overlap      = std::max(spring.overlap, k.depth);
 		const double kn    = probe.stiffness();
-		if (!(kn > 0 && k.effectiveMass > 0)) return 0;
+		// age < 2 t_c, t_c = pi sqrt(m / kn), without a square root: the young contacts, most of them, stop here
+		if (!(kn > 0 && k.effectiveMass > 0) || age * age * kn < 4 * M_PI * M_PI * k.effectiveMass) return 0;
 		const double duration = M_PI * std::sqrt(k.effectiveMass / kn);
-		if (age < 2 * duration) return 0;
-		const double before = spring.energy();
+		const double before   = spring.energy();
 		spring.overlap += std::min(1.0, k.dt / (p.overlapRelaxation * duration)) * (k.depth - spring.overlap);
 		return before - spring.energy();
 	}

@@ -11,7 +11,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper)(SuperellipsoidIntegrator));
+YADE_PLUGIN((SuperellipsoidPhys)(SuperellipsoidSpringPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper)(SuperellipsoidIntegrator));
 
 namespace {
 	void requireLinearStiffness(bool linear, Real normalStiffness)
@@ -69,7 +69,7 @@ namespace {
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
 	// contact crossed their shared edge): same plane, so the springs carry over as they are.
 	void inheritCoplanarHistory(
-	        const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidPhys& phys)
+	        const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidSpringPhys& phys)
 	{
 		if (const auto* before = previous.coplanarFacetContact(particle, facet, geom.normal)) {
 			phys.elasticShearForce = before->elasticShearForce;
@@ -134,7 +134,7 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	requireLinearStiffness(linear, normalStiffness);
 	const auto& mat1             = static_cast<const FrictMat&>(*m1);
 	const auto& mat2             = static_cast<const FrictMat&>(*m2);
-	auto        phys             = shared_ptr<SuperellipsoidPhys>(new SuperellipsoidPhys);
+	auto        phys             = shared_ptr<SuperellipsoidSpringPhys>(new SuperellipsoidSpringPhys);
 	phys->tangensOfFrictionAngle = math::tan(math::min(mat1.frictionAngle, mat2.frictionAngle));
 	phys->effectiveYoung         = sqmath::effectiveYoung(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
 	phys->effectiveShear         = sqmath::effectiveShear(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
@@ -160,7 +160,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 }
 
 namespace {
-	sqmath::ContactParameters parametersOf(const SuperellipsoidPhys& phys)
+	sqmath::ContactParameters parametersOf(const SuperellipsoidSpringPhys& phys)
 	{
 		sqmath::ContactParameters p;
 		p.model           = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
@@ -178,7 +178,9 @@ namespace {
 	}
 
 	// The springs' state (tangential vectors rotated into the current contact plane).
-	sqmath::ContactHistory historyOf(const SuperellipsoidPhys& phys, const SuperellipsoidGeom& geom)
+	// The springs' state; with `dashpots`, also the dashpots' forces of the previous step, which only the energy
+	// bookkeeping needs.
+	sqmath::ContactHistory historyOf(const SuperellipsoidSpringPhys& phys, const SuperellipsoidGeom& geom, bool dashpots)
 	{
 		sqmath::ContactHistory h;
 		h.elasticShearForce = toMath(geom.rotateTangential(phys.elasticShearForce));
@@ -187,15 +189,15 @@ namespace {
 		h.shearStiffness    = phys.ks;
 		h.rollingStiffness  = phys.rollingStiffness;
 		h.age               = phys.age;
-		if (phys.forceCoefficient > 0) { // the dashpots' parts of the previous step's forces
-			h.previousNormalDamping = phys.normalForce.norm() - h.normal.force();
-			h.previousShearDamping  = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
+		if (dashpots && phys.forceCoefficient > 0) {
+			h.previousNormalDamping  = phys.normalForce.norm() - h.normal.force();
+			h.previousShearDamping   = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
 			h.previousRollingDamping = toMath(geom.rotateTangential(phys.rollingDampingMoment));
 		}
 		return h;
 	}
 
-	void keepHistory(SuperellipsoidPhys& phys, const sqmath::ContactHistory& h)
+	void keepHistory(SuperellipsoidSpringPhys& phys, const sqmath::ContactHistory& h)
 	{
 		phys.elasticShearForce = toYade(h.elasticShearForce);
 		phys.rollingMoment     = toYade(h.rollingMoment);
@@ -220,13 +222,24 @@ namespace {
 
 	// Whether the law has not yet made the contact's spring: a new contact, or one of a scene saved before the spring
 	// existed (then made from the geometry).
-	bool springNotMade(const SuperellipsoidPhys& phys) { return !(phys.forceCoefficient > 0); }
+	bool springNotMade(const SuperellipsoidSpringPhys& phys) { return !(phys.forceCoefficient > 0); }
+
+	// The physics of a contact as the law keeps it: a SuperellipsoidPhys of a scene saved before the springs existed is
+	// replaced by a SuperellipsoidSpringPhys with its values (the spring is then made from the geometry).
+	SuperellipsoidSpringPhys& springPhysOf(shared_ptr<IPhys>& ip)
+	{
+		if (ip->getClassIndex() == SuperellipsoidSpringPhys::getClassIndexStatic()) return static_cast<SuperellipsoidSpringPhys&>(*ip);
+		auto upgraded                                 = shared_ptr<SuperellipsoidSpringPhys>(new SuperellipsoidSpringPhys);
+		static_cast<SuperellipsoidPhys&>(*upgraded) = static_cast<const SuperellipsoidPhys&>(*ip);
+		ip                                            = upgraded;
+		return *upgraded;
+	}
 }
 
 bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* interaction)
 {
 	auto& geom = static_cast<SuperellipsoidGeom&>(*ig);
-	auto& phys = static_cast<SuperellipsoidPhys&>(*ip);
+	auto& phys = springPhysOf(ip);
 	if (geom.penetrationDepth == sqmath::noContactDepth) return false; // a coplanar facet took the contact over
 	const shared_ptr<Body>& b1 = Body::byId(interaction->getId1(), scene);
 	const shared_ptr<Body>& b2   = Body::byId(interaction->getId2(), scene);
@@ -254,7 +267,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
 	k.dt                      = scene->dt;
 
-	sqmath::ContactHistory      history = historyOf(phys, geom);
+	sqmath::ContactHistory      history = historyOf(phys, geom, scene->trackEnergy);
 	const sqmath::ContactForces f       = sqmath::contactForces(parametersOf(phys), k, history);
 	keepHistory(phys, history);
 	phys.normalForce = toYade(f.normalForce);
@@ -430,7 +443,7 @@ void ContactBookkeeper::recordContacts(PreviousContacts& record) const
 {
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;
-		const auto* phys = dynamic_cast<const SuperellipsoidPhys*>(I->phys.get());
+		const auto* phys = dynamic_cast<const SuperellipsoidSpringPhys*>(I->phys.get());
 		if (!phys) continue;
 		const shared_ptr<Body>& b1 = Body::byId(I->getId1(), scene);
 		const shared_ptr<Body>& b2 = Body::byId(I->getId2(), scene);

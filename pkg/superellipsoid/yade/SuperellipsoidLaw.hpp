@@ -21,9 +21,12 @@ public:
 	virtual ~SuperellipsoidPhys() = default;
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(SuperellipsoidPhys, FrictPhys,
-		"Physics of a :yref:`SuperellipsoidGeom` contact, made by :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys`. "
+		"Physics of a :yref:`SuperellipsoidGeom` contact: the parameters and the tangential history. "
 		":yref:`normalForce<NormPhys.normalForce>` and :yref:`shearForce<NormShearPhys.shearForce>` are the forces on body 2; "
-		":yref:`kn<NormPhys.kn>`, :yref:`ks<NormShearPhys.ks>` the current tangent stiffnesses.",
+		":yref:`kn<NormPhys.kn>`, :yref:`ks<NormShearPhys.ks>` the current tangent stiffnesses. Contacts are made as "
+		":yref:`SuperellipsoidSpringPhys`, which adds the normal spring; a scene saved before it existed holds this class, "
+		"which the law replaces by a SuperellipsoidSpringPhys with the same values at its first step (its spring made from "
+		"the geometry).",
 		((bool, linear, false, , "Linear spring-dashpot instead of Hertz-Mindlin."))
 		((Real, effectiveYoung, 0, , "Effective Young's modulus E* = 1/((1-nu1^2)/E1 + (1-nu2^2)/E2) [Pa] (Hertz-Mindlin)."))
 		((Real, effectiveShear, 0, , "Effective shear modulus G* = 1/((2-nu1)/G1 + (2-nu2)/G2) [Pa] (Hertz-Mindlin)."))
@@ -33,16 +36,8 @@ public:
 		((Real, dampingShear, 0, , "Tangential damping ratio beta_s [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (0: none)."))
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] (set by the Ip2)."))
-		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, , "Contact durations over which elasticOverlap relaxes to the geometric overlap [-] (set by the Ip2)."))
 		((Vector3r, elasticShearForce, Vector3r::Zero(), , "Elastic part of the shear force on body 2 [N] (history)."))
 		((Vector3r, rollingMoment, Vector3r::Zero(), , "Spring part of the rolling resistance moment on body 2 [N m] (history)."))
-		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
-		((Vector3r, rollingDampingMoment, Vector3r::Zero(), , "Dashpot part of the rolling resistance moment on body 2 in the last step [N m]."))
-		((Real, age, 0, , "How long the contact has lasted [s]."))
-		((Real, elasticOverlap, 0, , "Overlap of the elastic normal spring [m] (history): advanced every step by the relative normal velocity at the contact point, so that the spring's energy changes by exactly the work of its force, and rescaled at the same stored energy when the stiffness changes; equal to the geometric overlap for spheres. <= 0: no elastic force."))
-		((Real, forceCoefficient, 0, , "Coefficient K of the normal spring F = K elasticOverlap^forceExponent [N/m^forceExponent] (Hertz: 4/3 E* sqrt(R*))."))
-		((Real, forceExponent, 1.5, , "Exponent of the normal spring [-]: 1.5 (Hertz), 1 between flat faces and for the linear law."))
-		((Real, stiffnessRadius, 0, , "The Hertz radius R* [m] from which forceCoefficient was made; a new radius from the geometry remakes the spring at the same stored energy."))
 		((bool, sliding, false, , "Whether the contact slid (Coulomb limit) in the last step.")),
 		createIndex();
 	);
@@ -50,6 +45,29 @@ public:
 	REGISTER_CLASS_INDEX(SuperellipsoidPhys, FrictPhys);
 };
 REGISTER_SERIALIZABLE(SuperellipsoidPhys);
+
+class SuperellipsoidSpringPhys : public SuperellipsoidPhys {
+public:
+	virtual ~SuperellipsoidSpringPhys() = default;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(SuperellipsoidSpringPhys, SuperellipsoidPhys,
+		"Physics of a :yref:`SuperellipsoidGeom` contact, made by :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys`: "
+		":yref:`SuperellipsoidPhys` and the state of the energy-consistent normal spring and of the dashpots (see "
+		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin`).",
+		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, , "Contact durations over which elasticOverlap relaxes to the geometric overlap [-] (set by the Ip2)."))
+		((Real, elasticOverlap, 0, , "Overlap of the elastic normal spring [m] (history): advanced every step by the relative normal velocity at the contact point, so that the spring's energy changes by exactly the work of its force, and rescaled at the same stored energy when the stiffness changes; equal to the geometric overlap for spheres. <= 0: no elastic force."))
+		((Real, forceCoefficient, 0, , "Coefficient K of the normal spring F = K elasticOverlap^forceExponent [N/m^forceExponent] (Hertz: 4/3 E* sqrt(R*))."))
+		((Real, forceExponent, 1.5, , "Exponent of the normal spring [-]: 1.5 (Hertz), 1 between flat faces and for the linear law."))
+		((Real, stiffnessRadius, 0, , "The Hertz radius R* [m] from which forceCoefficient was made; a new radius from the geometry remakes the spring at the same stored energy."))
+		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
+		((Vector3r, rollingDampingMoment, Vector3r::Zero(), , "Dashpot part of the rolling resistance moment on body 2 in the last step [N m]."))
+		((Real, age, 0, , "How long the contact has lasted [s].")),
+		createIndex();
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(SuperellipsoidSpringPhys, SuperellipsoidPhys);
+};
+REGISTER_SERIALIZABLE(SuperellipsoidSpringPhys);
 
 class Ip2_FrictMat_FrictMat_SuperellipsoidPhys : public IPhysFunctor {
 public:
@@ -74,7 +92,7 @@ public:
 		((Real, shearStiffnessRatio, 0.5, , "ks/kn of the linear model [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (elastic-plastic spring-dashpot of Ai et al. 2011, model C: k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n); 0 disables it."))
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
-		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, , "Once a super-ellipsoid contact has lasted two contact durations t_c = pi sqrt(m* / k_n), its elastic overlap (:yref:`SuperellipsoidPhys.elasticOverlap`) relaxes to the geometric overlap at the rate dt / (overlapRelaxation t_c) [-]: a collision keeps its energy, while a contact that lasts and whose Hertz radius keeps changing (a blocky particle rocking on its rounded edges) cannot drift away from the geometry; the energy this takes out of (or puts into) the springs is booked in O.energy as overlapRelaxation. <= 0: never (energy exact, the overlaps may drift apart)."))
+		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, Attr::noSave, "Once a super-ellipsoid contact has lasted two contact durations t_c = pi sqrt(m* / k_n), its elastic overlap (:yref:`SuperellipsoidPhys.elasticOverlap`) relaxes to the geometric overlap at the rate dt / (overlapRelaxation t_c) [-]: a collision keeps its energy, while a contact that lasts and whose Hertz radius keeps changing (a blocky particle rocking on its rounded edges) cannot drift away from the geometry; the energy this takes out of (or puts into) the springs is booked in O.energy as overlapRelaxation. <= 0: never (energy exact, the overlaps may drift apart). Not saved (scenes saved before it existed still load): ``O.load`` restores the default; the contacts keep the value they were made with."))
 		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (e.g. :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution for YADE's ScGeom functors); None (as in ``engines()``): such contacts are an error."))
 	);
 	// clang-format on
