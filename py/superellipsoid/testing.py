@@ -151,7 +151,6 @@ def runScenarioJobs(script, jobs, folder, timeout=900):
 FIGURES = {'packing': ['packing-bed.png'], 'drum': ['drum-bed.png'], 'hopper': ['hopper-discharge.png', 'hopper-mass.png'], 'jamming': ['jamming-cell.png']}
 """The figures each scenario script writes beside result.json (besides a plot per CSV series)."""
 
-
 ENERGY_BALANCE = 0.01
 """Largest change of O.energy.total() over a scenario run, relative to the external work (gravity's, the drum's) [-]:
 the issue on energy asks for 1 %; measured 0.1 % for a poured bed of 60 prolate ellipsoids (the leapfrog integrator's
@@ -163,7 +162,10 @@ def checkEnergyBalance(name, measured):
 	energy = measured['energy']
 	print("%s: O.energy.total() changed by %.2e of the external work %.3g J" % (name, energy['imbalance'], energy['externalWork']))
 	check(energy['externalWork'] > 0, "%s: no external work in the energy balance %r" % (name, energy))
-	check(abs(energy['imbalance']) <= ENERGY_BALANCE, "%s: O.energy.total() changed by %.3g of the external work (terms %r)" % (name, energy['imbalance'], energy['terms']))
+	check(
+	        abs(energy['imbalance']) <= ENERGY_BALANCE,
+	        "%s: O.energy.total() changed by %.3g of the external work (terms %r)" % (name, energy['imbalance'], energy['terms'])
+	)
 
 
 def checkPictures(script, out):

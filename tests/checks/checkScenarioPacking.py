@@ -47,7 +47,13 @@ def _packingCheck():
 	jobs = {
 	        'spheres': (BED + ['--aspect', '1', '--out', 'spheres'], {}),
 	        'prolate': (BED + ['--aspect', '1.75', '--out', 'prolate'], {}),
-	        'clumps': (['--particles', '120', '--width', '5', '--max-time', '1.5', '--aspect', '1.75', '--model', 'ms', '--spheres', '3', '--out', 'clumps'], {})
+	        'clumps':
+	                (
+	                        [
+	                                '--particles', '120', '--width', '5', '--max-time', '1.5', '--aspect', '1.75', '--model', 'ms', '--spheres', '3',
+	                                '--out', 'clumps'
+	                        ], {}
+	                )
 	}
 	jobs.update(_tinyJobs(folder))
 	results = runScenarioJobs(PACKING, jobs, folder)

@@ -156,10 +156,10 @@ inline RandomPair randomShapes(std::mt19937& rng)
 // centre line runs off the deepest points. Below one smallest half-length no centre is inside the other body.
 inline RandomPair randomDeepPair(std::mt19937& rng, bool centred, double minFraction = 0.1, double maxFraction = 0.5)
 {
-	RandomPair k         = randomShapes(rng);
-	const Vec3 u         = randomUnit(rng);
-	k.overlapFraction    = std::uniform_real_distribution<double>(minFraction, maxFraction)(rng);
-	const double overlap = k.overlapFraction * std::min(k.s1.halfLengths.minCoeff(), k.s2.halfLengths.minCoeff());
+	RandomPair k          = randomShapes(rng);
+	const Vec3 u          = randomUnit(rng);
+	k.overlapFraction     = std::uniform_real_distribution<double>(minFraction, maxFraction)(rng);
+	const double overlap  = k.overlapFraction * std::min(k.s1.halfLengths.minCoeff(), k.s2.halfLengths.minCoeff());
 	const Vec3   support1 = k.p1.orientation * supportPoint(k.s1, k.p1.orientation.conjugate() * u);
 	const Vec3   support2 = k.p2.orientation * supportPoint(k.s2, k.p2.orientation.conjugate() * -u);
 	const Vec3   offset   = support1 - support2 - overlap * u;

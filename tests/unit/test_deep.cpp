@@ -69,7 +69,8 @@ TEST(Reference, AgreesWithADenserSearch)
 		EXPECT_LT(m.gauge, dense.gauge + wrongDepthTolerance) << k;
 		// on the surface, and its gauge is the one of that point
 		EXPECT_NEAR(gauge(pair.s1, m.local), 1, 1e-12);
-		EXPECT_DOUBLE_EQ(gauge(pair.s2, pair.p2.orientation.conjugate() * (pair.p1.position + pair.p1.orientation * m.local - pair.p2.position)), m.gauge);
+		EXPECT_DOUBLE_EQ(
+		        gauge(pair.s2, pair.p2.orientation.conjugate() * (pair.p1.position + pair.p1.orientation * m.local - pair.p2.position)), m.gauge);
 	}
 }
 

@@ -312,9 +312,9 @@ TEST(Hertz, ForceExponentIsTheLogDerivativeOfTheForce)
 	struct Case {
 		double k1, k2, width1, width2, depth;
 	};
-	const double inf = std::numeric_limits<double>::infinity();
-	const Case   cases[] = { { 100, 250, inf, inf, 1e-5 }, { 0, 0, 0.01, 0.02, 1e-5 }, { 0, 250, 0.01, inf, 1e-5 }, { 300, 0, inf, 0.005, 2e-6 },
-                             { 1e-3, 40, 0.004, 0.02, 3e-6 }, { 0, 5e3, 0.02, inf, 1e-4 } };
+	const double inf     = std::numeric_limits<double>::infinity();
+	const Case   cases[] = { { 100, 250, inf, inf, 1e-5 }, { 0, 0, 0.01, 0.02, 1e-5 },      { 0, 250, 0.01, inf, 1e-5 },
+		                 { 300, 0, inf, 0.005, 2e-6 }, { 1e-3, 40, 0.004, 0.02, 3e-6 }, { 0, 5e3, 0.02, inf, 1e-4 } };
 	for (const Case& c : cases) {
 		auto logForce = [&](double depth) {
 			return 0.5 * std::log(ellipticalHertz(c.k1, c.k2, depth, c.width1, c.width2).forceRadius) + 1.5 * std::log(depth);

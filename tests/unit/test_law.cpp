@@ -159,7 +159,7 @@ TEST(Law, ANewRadiusKeepsTheStoredEnergy)
 	ContactHistory          h;
 	springStep(p, h, 5e-5, 0, 0.01);
 	const double before = h.normal.energy(), forceBefore = h.normal.force();
-	const double force  = springStep(p, h, 5e-5, 0, 0.04); // the contact point moved to a flatter part
+	const double force = springStep(p, h, 5e-5, 0, 0.04); // the contact point moved to a flatter part
 	EXPECT_NEAR(h.normal.energy(), before, 1e-14 * before);
 	EXPECT_NEAR(force / forceBefore, std::pow(4.0, 0.2), 1e-12); // F ~ R^(1/2) delta^(3/2) at U ~ R^(1/2) delta^(5/2)
 }
@@ -172,8 +172,8 @@ TEST(Law, LoadingCycleWithMovingRadiiDoesNoNetWork)
 	// law) does net work on the same path.
 	const ContactParameters p = hertz(1);
 	ContactHistory          h;
-	const int               n = 2000;
-	const double            step = 5e-8; // overlap increment per step [m]
+	const int               n        = 2000;
+	const double            step     = 5e-8;                                                            // overlap increment per step [m]
 	auto                    radiusAt = [&](int i) { return 0.01 * (1 + 0.8 * std::sin(3.0 * i / n)); }; // differs on the way out
 	double                  depth = step, work = 0, formerWork = 0;
 	double                  force = springStep(p, h, depth, 0, radiusAt(0)), former = force;

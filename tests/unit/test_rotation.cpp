@@ -79,12 +79,12 @@ TEST(Rotation, TumblingEnergyDoesNotDrift)
 	// w ~ 1.5 rad/s, w dt = 0.03: 2e5 steps are ~3000 tumbles. The energy oscillates at O(dt^2); a first-order scheme
 	// (as the explicit quaternion update) drifts by several % over such a run.
 	const double dt = 0.02, energy = rotationalEnergy(start, inertia, momentum);
-	Quat         q = start;
+	Quat         q          = start;
 	double       worstEarly = 0, worstLate = 0;
 	const int    steps = 200000;
 	for (int i = 0; i < steps; ++i) {
-		q                   = freeRotation(q, inertia, momentum, dt);
-		const double change = std::abs(rotationalEnergy(q, inertia, momentum) / energy - 1);
+		q                                         = freeRotation(q, inertia, momentum, dt);
+		const double change                       = std::abs(rotationalEnergy(q, inertia, momentum) / energy - 1);
 		(i < steps / 10 ? worstEarly : worstLate) = std::max(i < steps / 10 ? worstEarly : worstLate, change);
 	}
 	EXPECT_LT(worstEarly, 1e-3);
@@ -95,8 +95,8 @@ TEST(Rotation, OrientationConvergesAtSecondOrder)
 {
 	const double t         = 2.0;
 	const Quat   reference = referenceRotation(start, momentum, t, 200000);
-	const double coarse = angleBetween(rotateWith(start, momentum, t, 200), reference);
-	const double fine   = angleBetween(rotateWith(start, momentum, t, 400), reference);
+	const double coarse    = angleBetween(rotateWith(start, momentum, t, 200), reference);
+	const double fine      = angleBetween(rotateWith(start, momentum, t, 400), reference);
 	EXPECT_LT(coarse, 1e-2);
 	EXPECT_NEAR(coarse / fine, 4.0, 0.4) << coarse << " then " << fine;
 }

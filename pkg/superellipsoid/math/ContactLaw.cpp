@@ -134,7 +134,8 @@ namespace {
 	// Elastic-plastic spring-dashpot rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at
 	// |M| <= mu_r R* Fn, dashpot 2 eta_r sqrt(I_r kr) while the spring is below its cap. Returns the total moment; updates
 	// the spring part and its stiffness in `history`, the dissipation in `energy`.
-	Vec3 rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, ContactHistory& history, ContactEnergy& energy)
+	Vec3
+	rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, ContactHistory& history, ContactEnergy& energy)
 	{
 		const Vec3   rolling   = k.relativeAngularVelocity - k.relativeAngularVelocity.dot(k.normal) * k.normal;
 		const double kr        = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.hertzRadius * k.hertzRadius;
@@ -174,12 +175,12 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	energy.relaxation = relaxOverlap(p, k, history.age, spring);
 	history.age += k.dt;
 	const double elasticForce = spring.force(), kn = spring.stiffness();
-	const double vn           = k.relativeVelocity.dot(k.normal); // < 0 when approaching
-	const Vec3   vs           = k.relativeVelocity - vn * k.normal;
+	const double vn = k.relativeVelocity.dot(k.normal); // < 0 when approaching
+	const Vec3   vs = k.relativeVelocity - vn * k.normal;
 	// Parallel dashpots 2 beta k_i sqrt(m / K) add up to 2 beta sqrt(m K), the damping of the group's stiffness K = sum k_i.
-	const double mass   = k.parallelStiffness > 0 ? k.effectiveMass * kn / (kn + k.parallelStiffness) : k.effectiveMass;
-	const double cn     = 2 * p.dampingNormal * std::sqrt(mass * kn);
-	const double fn     = std::max(0.0, elasticForce - cn * vn); // no attraction from the dashpot
+	const double mass    = k.parallelStiffness > 0 ? k.effectiveMass * kn / (kn + k.parallelStiffness) : k.effectiveMass;
+	const double cn      = 2 * p.dampingNormal * std::sqrt(mass * kn);
+	const double fn      = std::max(0.0, elasticForce - cn * vn); // no attraction from the dashpot
 	energy.normalDamping = -0.5 * (history.previousNormalDamping + fn - elasticForce) * vn * k.dt;
 	out.normalForce      = fn * k.normal;
 	out.normalStiffness  = kn;

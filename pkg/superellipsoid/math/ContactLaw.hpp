@@ -96,20 +96,20 @@ struct ContactHistory {
 	// The dashpots' forces of the previous step (on body 2; normal: along the normal): their dissipation over the step
 	// is the trapezoid of the previous and the new force times the step's velocity, which is what YADE's leapfrog
 	// integrator makes them do (the new force alone would count it with an error of first order in dt).
-	double previousNormalDamping { 0 };          // [N]
-	Vec3   previousShearDamping { 0, 0, 0 };     // [N]
-	Vec3   previousRollingDamping { 0, 0, 0 };   // [N m]; the new one is left here
+	double previousNormalDamping { 0 };        // [N]
+	Vec3   previousShearDamping { 0, 0, 0 };   // [N]
+	Vec3   previousRollingDamping { 0, 0, 0 }; // [N m]; the new one is left here
 };
 
 // What a step of a contact did to the energy [J], for YADE's energy tracker.
 struct ContactEnergy {
-	double elastic { 0 };               // stored in the normal, shear and rolling springs after the step
-	double relaxation { 0 };            // taken out of the normal spring by the relaxation of its overlap (either sign)
-	double stiffnessChange { 0 };       // taken out of the tangential springs by changes of their stiffness (either sign)
-	double normalDamping { 0 };         // dissipated by the normal dashpot during the step (>= 0)
-	double shearDamping { 0 };          // by the shear dashpot
-	double friction { 0 };              // by Coulomb sliding
-	double rolling { 0 };               // by the rolling dashpot and the rolling spring's plastic limit
+	double elastic { 0 };         // stored in the normal, shear and rolling springs after the step
+	double relaxation { 0 };      // taken out of the normal spring by the relaxation of its overlap (either sign)
+	double stiffnessChange { 0 }; // taken out of the tangential springs by changes of their stiffness (either sign)
+	double normalDamping { 0 };   // dissipated by the normal dashpot during the step (>= 0)
+	double shearDamping { 0 };    // by the shear dashpot
+	double friction { 0 };        // by Coulomb sliding
+	double rolling { 0 };         // by the rolling dashpot and the rolling spring's plastic limit
 };
 
 struct ContactForces {

@@ -118,10 +118,10 @@ HertzRadii ellipticalHertz(double k1, double k2, double depth, double width1, do
 {
 	if (!(depth > 0)) depth = 0;
 	const double raw1 = k1, raw2 = k2;
-	k1                        = boundedCurvature(k1, depth, width1);
-	k2                        = boundedCurvature(k2, depth, width2);
-	bool       bounded1       = k1 != raw1, bounded2 = k2 != raw2; // these grow in proportion to depth
-	const bool dependsOnDepth = bounded1 || bounded2;             // also after a clamp of degenerate input (conservative)
+	k1                  = boundedCurvature(k1, depth, width1);
+	k2                  = boundedCurvature(k2, depth, width2);
+	bool       bounded1 = k1 != raw1, bounded2 = k2 != raw2; // these grow in proportion to depth
+	const bool dependsOnDepth = bounded1 || bounded2;        // also after a clamp of degenerate input (conservative)
 	if (k1 > k2) {
 		std::swap(k1, k2);
 		std::swap(bounded1, bounded2);

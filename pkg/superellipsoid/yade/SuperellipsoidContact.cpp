@@ -54,21 +54,21 @@ void SuperellipsoidGeom::update(
         bool                        exactDepth,
         bool                        isNew)
 {
-	const Vector3r newNormal          = toYade(contact.normal);
-	const Vector3r meanNormal         = normal + newNormal; // vanishes when the normal flips (a wall crossed): twist about the new one
-	const Vector3r twistAxis          = isNew || meanNormal.squaredNorm() < 1e-12 ? newNormal : meanNormal.normalized();
-	const Real     twist              = 0.5 * (s1.angVel + s2.angVel).dot(twistAxis) * dt;
-	tangentRotation                   = isNew ? Quaternionr::Identity() : twistAbout(newNormal, twist) * Quaternionr::FromTwoVectors(normal, newNormal);
-	normal                            = newNormal;
-	contactPoint                      = toYade(contact.contactPoint);
-	point1                            = toYade(contact.point1);
-	point2                            = toYade(contact.point2);
-	penetrationDepth                  = contact.depth;
-	const Vector3r previousBranch1    = branch1, previousBranch2 = branch2;
-	branch1                           = contactPoint - s1.pos;
-	branch2                           = contactPoint - (s2.pos + shift2);
-	refR1                             = branch1.norm();
-	refR2                             = branch2.norm();
+	const Vector3r newNormal       = toYade(contact.normal);
+	const Vector3r meanNormal      = normal + newNormal; // vanishes when the normal flips (a wall crossed): twist about the new one
+	const Vector3r twistAxis       = isNew || meanNormal.squaredNorm() < 1e-12 ? newNormal : meanNormal.normalized();
+	const Real     twist           = 0.5 * (s1.angVel + s2.angVel).dot(twistAxis) * dt;
+	tangentRotation                = isNew ? Quaternionr::Identity() : twistAbout(newNormal, twist) * Quaternionr::FromTwoVectors(normal, newNormal);
+	normal                         = newNormal;
+	contactPoint                   = toYade(contact.contactPoint);
+	point1                         = toYade(contact.point1);
+	point2                         = toYade(contact.point2);
+	penetrationDepth               = contact.depth;
+	const Vector3r previousBranch1 = branch1, previousBranch2 = branch2;
+	branch1 = contactPoint - s1.pos;
+	branch2 = contactPoint - (s2.pos + shift2);
+	refR1   = branch1.norm();
+	refR2   = branch2.norm();
 	// The velocities are those of the middle of the step (leapfrog): so are the branches, to second order.
 	const Vector3r middle1            = isNew ? branch1 : Vector3r(0.5 * (branch1 + previousBranch1));
 	const Vector3r middle2            = isNew ? branch2 : Vector3r(0.5 * (branch2 + previousBranch2));

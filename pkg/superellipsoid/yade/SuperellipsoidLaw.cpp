@@ -1,17 +1,18 @@
 #include "SuperellipsoidLaw.hpp"
 #include "Conversions.hpp"
 #include "FunctorErrors.hpp"
+#include <core/Clump.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
-#include <core/Clump.hpp>
-#include <superellipsoid/math/RigidRotation.hpp>
 #include <pkg/common/Facet.hpp>
 #include <omp.h>
 #include <stdexcept>
+#include <superellipsoid/math/RigidRotation.hpp>
 
 namespace yade {
 
-YADE_PLUGIN((SuperellipsoidPhys)(SuperellipsoidSpringPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper)(SuperellipsoidIntegrator));
+YADE_PLUGIN((
+        SuperellipsoidPhys)(SuperellipsoidSpringPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper)(SuperellipsoidIntegrator));
 
 namespace {
 	void requireLinearStiffness(bool linear, Real normalStiffness)
@@ -163,15 +164,15 @@ namespace {
 	sqmath::ContactParameters parametersOf(const SuperellipsoidSpringPhys& phys)
 	{
 		sqmath::ContactParameters p;
-		p.model           = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
-		p.effectiveYoung  = phys.effectiveYoung;
-		p.effectiveShear  = phys.effectiveShear;
-		p.normalStiffness = phys.linearNormalStiffness;
-		p.shearStiffness  = phys.linearShearStiffness;
-		p.dampingNormal   = phys.dampingNormal;
-		p.dampingShear    = phys.dampingShear;
-		p.friction        = phys.tangensOfFrictionAngle;
-		p.rollingFriction = phys.rollingFriction;
+		p.model             = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
+		p.effectiveYoung    = phys.effectiveYoung;
+		p.effectiveShear    = phys.effectiveShear;
+		p.normalStiffness   = phys.linearNormalStiffness;
+		p.shearStiffness    = phys.linearShearStiffness;
+		p.dampingNormal     = phys.dampingNormal;
+		p.dampingShear      = phys.dampingShear;
+		p.friction          = phys.tangensOfFrictionAngle;
+		p.rollingFriction   = phys.rollingFriction;
 		p.rollingDamping    = phys.rollingDamping;
 		p.overlapRelaxation = phys.overlapRelaxation;
 		return p;
@@ -199,20 +200,27 @@ namespace {
 
 	void keepHistory(SuperellipsoidSpringPhys& phys, const sqmath::ContactHistory& h)
 	{
-		phys.elasticShearForce = toYade(h.elasticShearForce);
-		phys.rollingMoment     = toYade(h.rollingMoment);
-		phys.elasticOverlap    = h.normal.overlap;
-		phys.forceCoefficient  = h.normal.coefficient;
-		phys.forceExponent     = h.normal.exponent;
-		phys.stiffnessRadius   = h.normal.radius;
-		phys.rollingStiffness  = h.rollingStiffness;
-		phys.age               = h.age;
+		phys.elasticShearForce    = toYade(h.elasticShearForce);
+		phys.rollingMoment        = toYade(h.rollingMoment);
+		phys.elasticOverlap       = h.normal.overlap;
+		phys.forceCoefficient     = h.normal.coefficient;
+		phys.forceExponent        = h.normal.exponent;
+		phys.stiffnessRadius      = h.normal.radius;
+		phys.rollingStiffness     = h.rollingStiffness;
+		phys.age                  = h.age;
 		phys.rollingDampingMoment = toYade(h.previousRollingDamping);
 	}
 
 	// Work [J] that moving bodies which the integrator does not move by forces (walls, facets turned by a
 	// RotationEngine, ...) do on the contact in this step: `force` and `moment` act on body 2, their reactions on body 1.
-	Real boundaryWork(const Body& b1, const Body& carrier1, const Body& b2, const Body& carrier2, const SuperellipsoidGeom& g, const Vector3r& force, const Vector3r& moment)
+	Real boundaryWork(
+	        const Body&               b1,
+	        const Body&               carrier1,
+	        const Body&               b2,
+	        const Body&               carrier2,
+	        const SuperellipsoidGeom& g,
+	        const Vector3r&           force,
+	        const Vector3r&           moment)
 	{
 		Real power = 0;
 		if (!carrier1.isDynamic()) power += force.dot(b1.state->vel + b1.state->angVel.cross(g.branch1)) + moment.dot(b1.state->angVel);
@@ -229,9 +237,9 @@ namespace {
 	SuperellipsoidSpringPhys& springPhysOf(shared_ptr<IPhys>& ip)
 	{
 		if (ip->getClassIndex() == SuperellipsoidSpringPhys::getClassIndexStatic()) return static_cast<SuperellipsoidSpringPhys&>(*ip);
-		auto upgraded                                 = shared_ptr<SuperellipsoidSpringPhys>(new SuperellipsoidSpringPhys);
+		auto upgraded                               = shared_ptr<SuperellipsoidSpringPhys>(new SuperellipsoidSpringPhys);
 		static_cast<SuperellipsoidPhys&>(*upgraded) = static_cast<const SuperellipsoidPhys&>(*ip);
-		ip                                            = upgraded;
+		ip                                          = upgraded;
 		return *upgraded;
 	}
 }
@@ -242,7 +250,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	auto& phys = springPhysOf(ip);
 	if (geom.penetrationDepth == sqmath::noContactDepth) return false; // a coplanar facet took the contact over
 	const shared_ptr<Body>& b1 = Body::byId(interaction->getId1(), scene);
-	const shared_ptr<Body>& b2   = Body::byId(interaction->getId2(), scene);
+	const shared_ptr<Body>& b2 = Body::byId(interaction->getId2(), scene);
 	// Flag first: once set, the rest of the loop skips the shape test (a dynamic_cast per contact).
 	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByBookkeeper(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
 
@@ -277,7 +285,8 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	phys.sliding     = f.sliding;
 	if (scene->trackEnergy) {
 		energy.add(*scene, f.energy); // the tangential springs' energy released at the end included
-		energy.addBoundaryWork(*scene, scene->dt * boundaryWork(*b1, carrier1, *b2, carrier2, geom, phys.normalForce + phys.shearForce, toYade(f.rollingMoment)));
+		energy.addBoundaryWork(
+		        *scene, scene->dt * boundaryWork(*b1, carrier1, *b2, carrier2, geom, phys.normalForce + phys.shearForce, toYade(f.rollingMoment)));
 	}
 	// A contact ends when the bodies part and its normal spring is released (the elastic overlap may outlast the
 	// geometric one by its drift: the force still pushes until the energy is given back).
@@ -306,7 +315,7 @@ namespace {
 		boundaryTerm,
 		energyTerms
 	};
-	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip",    "shearDampDissip",          "plastDissip",
+	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip",    "shearDampDissip",           "plastDissip",
 		                                       "rollDissip",     "overlapRelaxation", "tangentialStiffnessChange", "boundaryWork" };
 }
 
@@ -511,8 +520,8 @@ void SuperellipsoidIntegrator::action()
 	const long n = long(rotated.size());
 #pragma omp parallel for schedule(static)
 	for (long i = 0; i < n; ++i) {
-		const shared_ptr<Body>& b = Body::byId(rotated[i].id, scene);
-		State&                  s = *b->state;
+		const shared_ptr<Body>& b     = Body::byId(rotated[i].id, scene);
+		State&                  s     = *b->state;
 		const sqmath::Quat      start = toMath(rotated[i].orientation);
 		const sqmath::Quat      q     = sqmath::freeRotation(start, toMath(s.inertia), toMath(s.angMom), scene->dt);
 		s.ori                         = toYade(q);

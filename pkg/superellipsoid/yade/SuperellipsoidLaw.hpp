@@ -254,7 +254,7 @@ private:
 	bool                          integratesItsRotation(const Body& b) const; // as NewtonIntegrator's aspherical rotation
 	void                          correctKineticEnergy();
 	std::vector<StartOrientation> rotated; // the bodies whose rotation this step re-integrates, with their orientations before it
-	// clang-format off
+	                                       // clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(SuperellipsoidIntegrator, NewtonIntegrator,
 		":yref:`NewtonIntegrator` (every attribute and behaviour, translation unchanged) with two corrections for "
 		":yref:`aspherical<Body.aspherical>` bodies (super-ellipsoids and clumps), used by ``superellipsoid.engines()``: "
@@ -268,7 +268,7 @@ private:
 		"weighs an aspherical body's spin with R^T I R instead of R I R^T (R the orientation).",
 		((bool, symplecticRotation, true, , "Integrate aspherical rotations by the splitting (False: NewtonIntegrator's own update, e.g. to compare)."))
 	);
-	// clang-format on
+	                                       // clang-format on
 };
 REGISTER_SERIALIZABLE(SuperellipsoidIntegrator);
 
