@@ -32,7 +32,10 @@ def engines(
 	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1] (the Ip2 refuses other
 	    values with ValueError); sets the viscous damping of every contact, between the bodies as a whole (a clump's
 	    mass for its members, several member contacts with the same body sharing one dashpot, see ContactBookkeeper).
-	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none).
+	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none). It resists the rolling
+	    part of the relative rotation only, not a spin about the contact normal: a rounded cube (s = 4) dropped on a wall
+	    may end up spinning on a corner like a top, its energy conserved, with or without it (0.05 left Ek/(M g D) at
+	    1.5e-3 after 3 s; README, Energy).
 	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-]; None:
 	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).
