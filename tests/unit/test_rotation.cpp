@@ -66,11 +66,10 @@ TEST(Rotation, SteadySpinAboutAPrincipalAxisIsExact)
 	}
 }
 
-TEST(Rotation, AngularVelocityAndEnergyMatchTheirDefinitions)
+TEST(Rotation, EnergyMatchesItsDefinition)
 {
-	const Vec3 w = angularVelocity(start, inertia, momentum);
 	const Mat3 R = start.toRotationMatrix();
-	EXPECT_LT((R * inertia.asDiagonal() * R.transpose() * w - momentum).norm(), 1e-12);
+	const Vec3 w = R * inertia.cwiseInverse().asDiagonal() * R.transpose() * momentum; // L = R I R^T w
 	EXPECT_NEAR(rotationalEnergy(start, inertia, momentum), 0.5 * momentum.dot(w), 1e-12);
 }
 

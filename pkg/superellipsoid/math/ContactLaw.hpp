@@ -50,7 +50,6 @@ struct ContactKinematics {
 	double depth { 0 };                         // geometric overlap [m] (> 0 in contact)
 	Vec3   normal { 0, 0, 1 };                  // unit, body 1 -> body 2
 	Vec3   previousNormal { 0, 0, 1 };          // the normal at the previous step (unit; not used for a new contact)
-	bool   isNew { false };                     // first step of the contact
 	bool   depthIsExact { false };              // the geometric depth is a potential whose gradient is the normal at the
 	                                            // contact point (spheres, analytic): the elastic overlap is the depth itself
 	double hertzRadius { 0 };                   // equivalent radius R* [m] at the geometric depth: F = 4/3 E* sqrt(R*) depth^1.5,

@@ -38,11 +38,6 @@ Vec3 meanAngularVelocity(const Quat& from, const Quat& to, double dt)
 	return (2 * std::atan2(sine, turn.w()) / (sine * dt)) * turn.vec();
 }
 
-Vec3 angularVelocity(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum)
-{
-	return orientation * (orientation.conjugate() * angularMomentum).cwiseQuotient(inertia);
-}
-
 double rotationalEnergy(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum)
 {
 	const Vec3 local = orientation.conjugate() * angularMomentum;

@@ -16,10 +16,7 @@ Quat freeRotation(const Quat& orientation, const Vec3& inertia, const Vec3& angu
 // branch vectors of the middle of the step, as YADE's half-step velocities move the centres.
 Vec3 meanAngularVelocity(const Quat& from, const Quat& to, double dt);
 
-// Global angular velocity [rad/s] of that body: R diag(I)^-1 R^T L.
-Vec3 angularVelocity(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum);
-
-// Rotational kinetic energy [J], 1/2 L . w.
+// Rotational kinetic energy [J] of that body, 1/2 L . w with w = R diag(I)^-1 R^T L.
 double rotationalEnergy(const Quat& orientation, const Vec3& inertia, const Vec3& angularMomentum);
 
 } // namespace sqmath
