@@ -109,9 +109,9 @@ namespace {
 		// age < 2 t_c, t_c = pi sqrt(m / kn), without a square root: the young contacts, most of them, stop here
 		if (!(kn > 0 && k.effectiveMass > 0) || age * age * kn < 4 * M_PI * M_PI * k.effectiveMass) return 0;
 		const double duration = M_PI * std::sqrt(k.effectiveMass / kn);
-		const double before   = spring.energy();
+		const double before   = k.bookEnergy ? spring.energy() : 0;
 		spring.overlap += std::min(1.0, k.dt / (p.overlapRelaxation * duration)) * (k.depth - spring.overlap);
-		return before - spring.energy();
+		return k.bookEnergy ? before - spring.energy() : 0;
 	}
 
 	double springEnergy(const Vec3& force, double stiffness) { return stiffness > 0 ? 0.5 * force.squaredNorm() / stiffness : 0; }
@@ -204,11 +204,13 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 	}
 	// Dissipation = minus the work on the bodies (trapezoid, as the leapfrog integrator does it) minus the spring's gain:
 	// exactly 0 while sticking, the Coulomb slip's work while sliding.
-	energy.friction += -0.5 * (start + shear).dot(vs) * k.dt - (springEnergy(shear, ks) - springEnergy(start, ks));
-	energy.shearDamping = -0.5 * (history.previousShearDamping + out.shearForce - shear).dot(vs) * k.dt;
+	if (k.bookEnergy) {
+		energy.friction += -0.5 * (start + shear).dot(vs) * k.dt - (springEnergy(shear, ks) - springEnergy(start, ks));
+		energy.shearDamping = -0.5 * (history.previousShearDamping + out.shearForce - shear).dot(vs) * k.dt;
+	}
 
 	if (p.rollingFriction > 0) out.rollingMoment = rollingMoment(p, k, kn, fn, history, energy);
-	energy.elastic = storedEnergy(history);
+	if (k.bookEnergy) energy.elastic = storedEnergy(history);
 	return out;
 }
 

@@ -63,6 +63,7 @@ struct ContactKinematics {
 	double rollingInertia { 0 };                // effective moment of inertia for relative rolling about the contact [kg m^2]
 	double parallelStiffness { 0 };             // normal stiffness of the other contacts between the same two bodies [N/m]: the
 	                                            // dashpots act in parallel, this one sees the share kn / (kn + parallel) of the mass
+	bool bookEnergy { true };                   // fill ContactForces::energy (YADE's O.trackEnergy); the forces do not depend on it
 };
 
 // The elastic normal spring of a contact, F = coefficient overlap^exponent (Hertz: 4/3 E* sqrt(R*) overlap^1.5; flat

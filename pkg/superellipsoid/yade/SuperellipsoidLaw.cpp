@@ -274,6 +274,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	k.relativeVelocity        = toMath(geom.relativeVelocity);
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
 	k.dt                      = scene->dt;
+	k.bookEnergy              = scene->trackEnergy;
 
 	sqmath::ContactHistory      history = historyOf(phys, geom, scene->trackEnergy);
 	const sqmath::ContactForces f       = sqmath::contactForces(parametersOf(phys), k, history);
