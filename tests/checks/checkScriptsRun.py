@@ -31,6 +31,7 @@ def _scriptsCheck():
 	                ['--sizes', '60', '--models', 'se,ms3,sph', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '1'],
 	        'bench_contacts.py': ['--particles', '40', '--indices', '2', '--steps', '5', '--repeats', '1', '--fresh-repeats', '1'],
 	        'bench_liggghts.py': ['--particles', '30', '--settle-time', '0.01', '--pre-steps', '5', '--steps', '20', '--repeats', '1'],
+	        'liggghts_energy.py': ['--particles', '20', '--collisions', '1', '--drop-time', '0.05'],
 	}
 	for script, arguments in tiny.items():
 		name = os.path.splitext(script)[0]
