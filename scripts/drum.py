@@ -413,7 +413,9 @@ def main():
 	rng = scenario.seedGenerators(options.seed)
 	material = scenario.createMaterial(options)
 	facets, inner = buildDrum(options, material)
-	O.engines = engines(gravity=(0, 0, -GRAVITY), restitution=options.restitution)
+	O.engines = engines(
+	        gravity=(0, 0, -GRAVITY), restitution=options.restitution, rollingFriction=options.rollingFriction, twistingResistance=bool(options.twisting)
+	)
 	writer = scenario.ResultWriter(options.out, options, vtkEvery=options.vtkEvery)
 	print(
 	        "drum: %d %s particles, half-lengths %s m, drum %.4g x %.4g m, %g rpm" %

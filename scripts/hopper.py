@@ -295,7 +295,9 @@ def main():
 	ids, height = fill(options, material, rng)
 	wallTop = height + 2 * max(options.halfLengths)
 	gate = buildHopper(options, material, wallTop)
-	O.engines = engines(gravity=(0, 0, -GRAVITY), restitution=options.restitution)
+	O.engines = engines(
+	        gravity=(0, 0, -GRAVITY), restitution=options.restitution, rollingFriction=options.rollingFriction, twistingResistance=bool(options.twisting)
+	)
 	O.dt = criticalTimeStep()
 	writer = scenario.ResultWriter(options.out, options, vtkEvery=options.vtkEvery)
 	print(

@@ -80,7 +80,13 @@ def buildScene(options, rng):
 			side *= 1.25**(1 / 3)
 	O.cell.hSize = np.diag([side] * 3).tolist()
 	ids = [scenario.addParticle(options.model, centre, orientation, options, material) for centre, orientation in zip(centres, orientations)]
-	O.engines = engines(gravity=(0, 0, 0), damping=options.damping, restitution=options.restitution)
+	O.engines = engines(
+	        gravity=(0, 0, 0),
+	        damping=options.damping,
+	        restitution=options.restitution,
+	        rollingFriction=options.rollingFriction,
+	        twistingResistance=bool(options.twisting)
+	)
 	O.dt = criticalTimeStep()
 	return ids
 

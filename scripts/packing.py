@@ -91,7 +91,13 @@ def buildScene(options):
 	        options.particles, options.halfLengths, (options.shapeIndex, options.shapeIndex), (0, 0, 0), (width, width, height), rng, gap
 	)
 	ids = [scenario.addParticle(options.model, centre, orientation, options, material) for centre, orientation in zip(centres, orientations)]
-	O.engines = engines(gravity=(0, 0, -GRAVITY), damping=options.damping, restitution=options.restitution)
+	O.engines = engines(
+	        gravity=(0, 0, -GRAVITY),
+	        damping=options.damping,
+	        restitution=options.restitution,
+	        rollingFriction=options.rollingFriction,
+	        twistingResistance=bool(options.twisting)
+	)
 	O.dt = criticalTimeStep()
 	return ids, width, height
 

@@ -18,6 +18,7 @@ def engines(
         damping=0.0,
         restitution=0.5,
         rollingFriction=0.0,
+        twistingResistance=True,
         linear=False,
         normalStiffness=0.0,
         relativeTolerance=None,
@@ -32,10 +33,17 @@ def engines(
 	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1] (the Ip2 refuses other
 	    values with ValueError); sets the viscous damping of every contact, between the bodies as a whole (a clump's
 	    mass for its members, several member contacts with the same body sharing one dashpot, see ContactBookkeeper).
-	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none). It resists the rolling
-	    part of the relative rotation only, not a spin about the contact normal: a rounded cube (s = 4) dropped on a wall
-	    may end up spinning on a corner like a top, its energy conserved, with or without it (0.05 left Ek/(M g D) at
-	    1.5e-3 after 3 s; README, Energy).
+	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none, as YADE's and LIGGGHTS'
+	    defaults). It resists the rolling part of the relative rotation. Without it a rounded (blocky) particle can roll
+	    on its rounded edges and corners for ever, as a sphere rolls, since a rolling contact dissipates nothing: a
+	    rounded cube (s = 4, 10 mm, e = 0.5, friction 0.5) dropped tilted on a wall still had Ek/(M g D) = 0.03 after 3 s.
+	    Blocky shapes that must come to rest should take 0.05 or more: the same cube, and a rod of aspect 3, then rest
+	    (Ek/(M g D) < 1e-8) within 0.3 s.
+	:param bool twistingResistance: resist relative spin about the contact normal as Coulomb friction over Hertz's
+	    contact area does (Lubkin 1951; :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.twistingResistance`); no new
+	    parameter, the friction coefficient and the contact radius set it. Without it (YADE's and LIGGGHTS' Hertz-Mindlin)
+	    a particle can spin on a corner, or on a face touched at one point, like a top: with rollingFriction 0.05 the cube
+	    above kept spinning at 5.8 rad/s after 5 s.
 	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-]; None:
 	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).
@@ -63,7 +71,11 @@ def engines(
 	while a rotating elongated particle changes its box in place; this one also reruns after rotations.
 	"""
 	physics = Ip2_FrictMat_FrictMat_SuperellipsoidPhys(
-	        restitution=float(restitution), rollingFriction=rollingFriction, linear=linear, normalStiffness=normalStiffness
+	        restitution=float(restitution),
+	        rollingFriction=rollingFriction,
+	        twistingResistance=bool(twistingResistance),
+	        linear=linear,
+	        normalStiffness=normalStiffness
 	)
 	if not (math.isfinite(float(damping)) and 0 <= float(damping) < 1):
 		raise ValueError("damping must be in [0, 1), got %r" % (damping,))

@@ -90,6 +90,23 @@ COMMON_OPTIONS = [
         ('--poisson', dict(type=_poisson, default=0.3, help="Poisson's ratio [-]; default %(default)s")),
         ('--friction', dict(type=nonNegativeFloat, default=0.5, help="sliding friction coefficient (tan of the friction angle) [-]; default %(default)s")),
         ('--restitution', dict(type=_restitution, default=0.5, help="coefficient of restitution in (0, 1]; default %(default)s")),
+        (
+                '--rolling-friction',
+                dict(
+                        type=nonNegativeFloat,
+                        default=0.0,
+                        help="rolling resistance coefficient mu_r [-] of engines(); blocky shapes take ~0.05 to come to rest; default %(default)s"
+                )
+        ),
+        (
+                '--twisting',
+                dict(
+                        type=int,
+                        choices=(0, 1),
+                        default=1,
+                        help="twisting resistance of engines() (1: on, 0: spin about the contact normal is free, as in YADE's Hertz-Mindlin); default %(default)s"
+                )
+        ),
         ('--out', dict(default='out', help="output folder (created); default %(default)s")),
         ('--vtk-every', dict(type=nonNegativeInt, default=0, help="write a VTK snapshot every this many steps, 0: never; default %(default)s")),
 ]
@@ -112,7 +129,7 @@ def parseOptions(description, extra=(), defaults=None, argv=None):
 	:param argv: the arguments (default ``sys.argv[1:]``, which is what ``yade -x script.py args`` passes).
 	:return: an ``argparse.Namespace`` with the attributes named by :func:`optionName` (``model``, ``spheres``,
 	   ``aspect``, ``diameter``, ``shapeIndex``, ``particles``, ``seed``, ``density``, ``young``, ``poisson``,
-	   ``friction``, ``restitution``, ``out``, ``vtkEvery`` and the extra ones), plus ``halfLengths`` (a, b, c) [m]
+	   ``friction``, ``restitution``, ``rollingFriction``, ``twisting``, ``out``, ``vtkEvery`` and the extra ones), plus ``halfLengths`` (a, b, c) [m]
 	   (:func:`halfLengthsFor`). ms needs shapeIndex 2, so ``shapeIndex`` is the particle surface's index for both.
 
 	Under yade-batch (environment variable ``YADE_BATCH`` = table:line) the values come from the table row instead,

@@ -13,6 +13,7 @@
 # (d) particle-wall: a super-ellipsoid sphere thrown at a Wall (no gravity, elastic): Hertz sphere-on-flat (R* = R,
 #     m* = m), not YADE's default Ig2_Wall_Sphere_ScGeom(hertzian=False) whose R* = R/2 lasts 2^(1/5) longer; a YADE
 #     sphere against the same wall with hertzian=True (as in engines()) is compared too.
+# The plugin's twisting resistance is off here: YADE's Hertz-Mindlin has none.
 O.reset()
 
 from superellipsoid.testing import check, withYadeSpheres
@@ -40,7 +41,7 @@ def _seSphereLimitCheck():
 		"""Two pairs (super-ellipsoids at y=0, spheres at y=1) approaching along x; returns the per-step records."""
 		O.reset()
 		mat = O.materials.append(FrictMat(young=E, poisson=nu, density=rho, frictionAngle=frictionAngle))
-		O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=restitution), restitution)
+		O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=restitution, twistingResistance=False), restitution)
 		gap = 1.002 * R
 		ids = [
 		        O.bodies.append(superellipsoid((-gap, 0, 0), (R, R, R), (2, 2), material=mat)),
@@ -148,7 +149,7 @@ def _seSphereLimitCheck():
 	# (d) sphere thrown at a wall, elastic, no gravity
 	O.reset()
 	mat = O.materials.append(FrictMat(young=E, poisson=nu, density=rho, frictionAngle=0.5))
-	O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=1.0), 1.0)
+	O.engines = withYadeSpheres(engines(gravity=(0, 0, 0), restitution=1.0, twistingResistance=False), 1.0)
 	wall = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
 	se = O.bodies.append(superellipsoid((0, 0, 1.001 * R), (R, R, R), (2, 2), material=mat))
 	sp = O.bodies.append(utils.sphere((0.1, 0, 1.001 * R), R, material=mat))

@@ -557,6 +557,43 @@ TEST(MayOverlap, RejectsFarPairsIncludingBySeparatingAxis)
 	EXPECT_TRUE(mayOverlap(rod, pose(Vec3::Zero()), rod, pose(Vec3(1.0, 0.19, 0)), 0, Vec3::UnitY()));
 }
 
+TEST(OverlapDepth, AgreesWithACommonPointSearch)
+{
+	// Random pairs near contact. A grid of 32^3 points over body 1's box finds a point inside both bodies only if they
+	// overlap, so every such pair must get a depth > 0; a depth well above the grid's diagonal spacing (the lens of the
+	// overlap is then thicker than it) must come with such a point; apart pairs get exactly 0.
+	std::mt19937 rng(31);
+	int          found = 0, apart = 0, deep = 0;
+	const int    n = 32;
+	for (int k = 0; k < 300; ++k) {
+		const ShapeParams s1 = randomShape(rng), s2 = randomShape(rng);
+		const Pose        p1     = pose(Vec3::Zero(), randomRotation(rng));
+		const Pose        p2     = partnerAlong(rng, s1, p1, s2, uniform(rng, -0.1, 0.3));
+		const double      depth  = overlapDepth(s1, p1, s2, p2);
+		bool              common = false;
+		for (int i = 0; i < n && !common; ++i)
+			for (int j = 0; j < n && !common; ++j)
+				for (int l = 0; l < n && !common; ++l) {
+					const Vec3 local
+					        = s1.halfLengths.cwiseProduct(Vec3(2 * (i + 0.5) / n - 1, 2 * (j + 0.5) / n - 1, 2 * (l + 0.5) / n - 1));
+					common = insideOutside(s1, local) < 0 && insideOutside(s2, toLocal(p2, p1.position + p1.orientation * local)) < 0;
+				}
+		const double spacing = 2 * s1.halfLengths.maxCoeff() / n * std::sqrt(3.0);
+		if (common) EXPECT_GT(depth, 0) << k;
+		if (depth > 1.5 * spacing) {
+			EXPECT_TRUE(common) << k << " depth " << depth;
+			++deep;
+		}
+		EXPECT_GE(depth, 0) << k;
+		found += common;
+		apart += depth == 0;
+	}
+	EXPECT_GT(found, 50);
+	EXPECT_GT(apart, 50);
+	EXPECT_GT(deep, 30);
+	EXPECT_NEAR(overlapDepth(sphere(1), pose(Vec3::Zero()), sphere(0.5), pose(Vec3(1.4, 0, 0))), 0.1, 1e-12);
+}
+
 // ------------------------------------------------------------------ plane
 
 TEST(Plane, EllipsoidMatchesSupportFunctionClosedForm)

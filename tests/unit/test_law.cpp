@@ -192,3 +192,68 @@ TEST(Law, LoadingCycleWithMovingRadiiDoesNoNetWork)
 	EXPECT_LT(std::abs(work), 1e-3 * peak) << "net work " << work << " for a peak energy of about " << peak;
 	EXPECT_GT(std::abs(formerWork), 20 * std::abs(work)) << "the path does not test what it should";
 }
+
+namespace {
+
+// A resting Hertz contact (depth 1e-4 m, a = sqrt(contactRadius depth) = 1e-3 m) twisted at `spin` rad/s about its
+// normal for `steps` steps, with twisting resistance of modulus 1e6 Pa and inertia 1e-6 kg m^2; returns the last forces.
+ContactForces twisted(ContactHistory& h, double spin, int steps, double& booked)
+{
+	ContactParameters p       = hertz(0.5);
+	p.twistingModulus         = 1e6;
+	ContactKinematics k       = approaching(1e-4, 0);
+	k.relativeAngularVelocity = Vec3(0, 0, spin);
+	k.twistingInertia         = 1e-6;
+	ContactForces f;
+	for (int i = 0; i < steps; ++i) {
+		f = contactForces(p, k, h);
+		booked += f.energy.twisting;
+	}
+	return f;
+}
+
+} // namespace
+
+TEST(Law, TwistingMomentIsLubkinsSpringUpToFullSlip)
+{
+	const double a = 1e-3, kt = 16.0 / 3.0 * 1e6 * a * a * a, dt = 1e-6;
+	// sticking: the spring part is -k_t times the twist angle, the dashpot 2 beta sqrt(I k_t) times the spin
+	ContactHistory h;
+	double         booked = 0;
+	const double   spin   = 1e-3;
+	ContactForces  f      = twisted(h, spin, 100, booked);
+	EXPECT_NEAR(h.twistingMoment, -kt * spin * 100 * dt, 1e-12 * kt * spin * 100 * dt);
+	const double dashpot = 2 * hertzDampingRatio(0.5) * std::sqrt(1e-6 * kt) * spin;
+	EXPECT_NEAR(f.moment.z(), h.twistingMoment - dashpot, 1e-9 * std::abs(h.twistingMoment - dashpot));
+	EXPECT_NEAR(f.moment.x(), 0, 0);
+	// fast spin: full slip at 3 pi / 16 mu F_n a, and the slip dissipates
+	ContactHistory slipping;
+	double         slipLoss = 0;
+	f                       = twisted(slipping, 50, 2000, slipLoss);
+	const double Fn         = f.normalForce.z();
+	EXPECT_NEAR(f.moment.z(), -3 * M_PI / 16 * 0.5 * Fn * a, 1e-12 * Fn * a);
+	EXPECT_GT(slipLoss, 0);
+}
+
+TEST(Law, TwistingEnergyBalancesTheWorkOnTheBodies)
+{
+	// Twist forth and back past the slip limit: the work done against the moment (trapezoid, as the integrator applies
+	// it) equals the spring's stored energy plus what was booked as dissipated.
+	ContactParameters p = hertz(0.5);
+	p.twistingModulus   = 1e6;
+	ContactKinematics k = approaching(1e-4, 0);
+	k.twistingInertia   = 1e-6;
+	ContactHistory h;
+	double         work = 0, dissipated = 0, previous = 0;
+	for (int i = 0; i < 6000; ++i) {
+		const double spin         = 100 * std::sin(2 * M_PI * i / 3000.0); // twists 0.1 rad, the slip angle is 0.037
+		k.relativeAngularVelocity = Vec3(0, 0, spin);
+		const ContactForces f     = contactForces(p, k, h);
+		work -= 0.5 * (previous + f.moment.z()) * spin * k.dt;
+		previous = f.moment.z();
+		dissipated += f.energy.twisting;
+	}
+	const double kt = h.twistingStiffness, stored = 0.5 * h.twistingMoment * h.twistingMoment / kt;
+	EXPECT_GT(dissipated, 0);
+	EXPECT_NEAR(work, stored + dissipated, 1e-9 * work);
+}

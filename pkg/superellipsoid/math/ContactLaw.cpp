@@ -131,29 +131,79 @@ namespace {
 		return 0;
 	}
 
-	// Elastic-plastic spring-dashpot rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at
-	// |M| <= mu_r R* Fn, dashpot 2 eta_r sqrt(I_r kr) while the spring is below its cap. Returns the total moment; updates
-	// the spring part and its stiffness in `history`, the dissipation in `energy`.
-	Vec3
-	rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, ContactHistory& history, ContactEnergy& energy)
+	// An elastic-plastic spring-dashpot resisting the relative rotation rate `rate` [rad/s]: the spring (stiffness k, the
+	// previous step's `stiffness`) turns against the rotation up to the moment `cap`, the dashpot `dashpot` [N m s] acts
+	// while the spring is below its cap. Returns the total moment on body 2; updates the spring, its stiffness and the
+	// dashpot's moment, and adds the step's dissipation (as the shear force's: minus the work on the bodies, trapezoid,
+	// minus the spring's gain, plus the dashpot's) to `dissipated`.
+	Vec3 resistRotation(
+	        Vec3&                    spring,
+	        double&                  stiffness,
+	        Vec3&                    previousDamping,
+	        double                   k,
+	        double                   cap,
+	        double                   dashpot,
+	        const Vec3&              rate,
+	        const ContactKinematics& kin,
+	        double&                  dissipated,
+	        double&                  stiffnessChange)
 	{
-		const Vec3   rolling   = k.relativeAngularVelocity - k.relativeAngularVelocity.dot(k.normal) * k.normal;
-		const double kr        = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.hertzRadius * k.hertzRadius;
-		const double maxMoment = p.rollingFriction * k.hertzRadius * normalForce;
-		Vec3&        spring    = history.rollingMoment;
-		energy.rolling += restiffen(spring, history.rollingStiffness, kr, energy.stiffnessChange);
-		history.rollingStiffness = kr;
-		const Vec3 start         = spring;
-		spring -= kr * rolling * k.dt;
+		dissipated += restiffen(spring, stiffness, k, stiffnessChange);
+		stiffness        = k;
+		const Vec3 start = spring;
+		spring -= k * rate * kin.dt;
 		Vec3 damping = Vec3::Zero();
-		if (spring.norm() > maxMoment) spring *= maxMoment / spring.norm();
+		if (spring.norm() > cap) spring *= cap / spring.norm();
 		else
-			damping = -2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr) * rolling;
-		// as for the shear force: minus the work on the bodies (trapezoid) minus the spring's gain, plus the dashpot's
-		energy.rolling += -0.5 * (start + spring).dot(rolling) * k.dt - (springEnergy(spring, kr) - springEnergy(start, kr))
-		        - 0.5 * (history.previousRollingDamping + damping).dot(rolling) * k.dt;
-		history.previousRollingDamping = damping;
+			damping = -dashpot * rate;
+		if (kin.bookEnergy)
+			dissipated += -0.5 * (start + spring).dot(rate) * kin.dt - (springEnergy(spring, k) - springEnergy(start, k))
+			        - 0.5 * (previousDamping + damping).dot(rate) * kin.dt;
+		previousDamping = damping;
 		return spring + damping;
+	}
+
+	// Rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at |M| <= mu_r R* Fn, dashpot
+	// 2 eta_r sqrt(I_r kr).
+	Vec3 rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, ContactHistory& h, ContactEnergy& energy)
+	{
+		const Vec3   rolling = k.relativeAngularVelocity - k.relativeAngularVelocity.dot(k.normal) * k.normal;
+		const double kr      = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.hertzRadius * k.hertzRadius;
+		return resistRotation(
+		        h.rollingMoment,
+		        h.rollingStiffness,
+		        h.previousRollingDamping,
+		        kr,
+		        p.rollingFriction * k.hertzRadius * normalForce,
+		        2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr),
+		        rolling,
+		        k,
+		        energy.rolling,
+		        energy.stiffnessChange);
+	}
+
+	// Twisting resistance (ContactParameters::twistingModulus), the moment along the normal.
+	Vec3
+	twistingMoment(const ContactParameters& p, const ContactKinematics& k, double overlap, double normalForce, ContactHistory& h, ContactEnergy& energy)
+	{
+		const double a       = std::sqrt(k.contactRadius * std::max(0.0, overlap));
+		const double kt      = 16.0 / 3.0 * p.twistingModulus * a * a * a;
+		Vec3         spring  = h.twistingMoment * k.normal;
+		Vec3         damping = h.previousTwistingDamping * k.normal;
+		const Vec3   moment  = resistRotation(
+                        spring,
+                        h.twistingStiffness,
+                        damping,
+                        kt,
+                        3 * M_PI / 16 * p.friction * normalForce * a,
+                        2 * p.dampingShear * std::sqrt(k.twistingInertia * kt),
+                        k.relativeAngularVelocity.dot(k.normal) * k.normal,
+                        k,
+                        energy.twisting,
+                        energy.stiffnessChange);
+		h.twistingMoment          = spring.dot(k.normal);
+		h.previousTwistingDamping = damping.dot(k.normal);
+		return moment;
 	}
 }
 
@@ -163,7 +213,8 @@ double NormalSpring::energy() const { return force() * overlap / (exponent + 1);
 
 double storedEnergy(const ContactHistory& h)
 {
-	return h.normal.energy() + springEnergy(h.elasticShearForce, h.shearStiffness) + springEnergy(h.rollingMoment, h.rollingStiffness);
+	return h.normal.energy() + springEnergy(h.elasticShearForce, h.shearStiffness) + springEnergy(h.rollingMoment, h.rollingStiffness)
+	        + springEnergy(Vec3(h.twistingMoment, 0, 0), h.twistingStiffness);
 }
 
 ContactForces contactForces(const ContactParameters& p, const ContactKinematics& k, ContactHistory& history)
@@ -209,7 +260,8 @@ ContactForces contactForces(const ContactParameters& p, const ContactKinematics&
 		energy.shearDamping = -0.5 * (history.previousShearDamping + out.shearForce - shear).dot(vs) * k.dt;
 	}
 
-	if (p.rollingFriction > 0) out.rollingMoment = rollingMoment(p, k, kn, fn, history, energy);
+	if (p.rollingFriction > 0) out.moment = rollingMoment(p, k, kn, fn, history, energy);
+	if (p.twistingModulus > 0) out.moment += twistingMoment(p, k, spring.overlap, fn, history, energy);
 	if (k.bookEnergy) energy.elastic = storedEnergy(history);
 	return out;
 }

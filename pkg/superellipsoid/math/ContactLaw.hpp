@@ -1,5 +1,6 @@
 // Contact force models for one contact, independent of YADE: Hertz-Mindlin (no slip) with restitution-based damping and
-// Coulomb friction, a linear spring-dashpot variant, and an elastic-plastic spring-dashpot rolling resistance.
+// Coulomb friction, a linear spring-dashpot variant, an elastic-plastic spring-dashpot rolling resistance and Lubkin's
+// twisting resistance.
 // Sign conventions: the normal points from body 1 to body 2; forces returned are those acting on body 2 (body 1 gets
 // the opposite); relative velocities are body 2's minus body 1's at the contact point.
 #pragma once
@@ -39,6 +40,10 @@ struct ContactParameters {
 	double      friction { 0 };                               // Coulomb coefficient tan(phi) [-]
 	double      rollingFriction { 0 };                        // rolling resistance coefficient mu_r [-]; 0 disables it
 	double      rollingDamping { recommendedRollingDamping }; // rolling dashpot ratio eta_r [-]
+	// Twisting (pivoting) resistance of the contact area to relative spin about the normal, from Coulomb friction over
+	// Hertz's pressure (Lubkin 1951; Johnson 1985, sec. 7.4): spring k_t = 16/3 G_t a^3 up to full slip at
+	// |M| = 3 pi / 16 mu F_n a, dashpot 2 beta_s sqrt(I_t k_t) while it sticks; a = sqrt(contactRadius overlap).
+	double twistingModulus { 0 }; // G_t = 1 / (1/G1 + 1/G2) [Pa]; 0 disables it
 	// Once a contact has lasted two contact durations t_c = pi sqrt(m* / kn), its elastic overlap relaxes to the
 	// geometric one at the rate dt / (overlapRelaxation t_c) [-]: a collision (~ t_c) keeps its energy exactly, while a
 	// contact that lasts (a block rocking or rolling on its rounded edges, whose radius changes without end) cannot
@@ -61,6 +66,7 @@ struct ContactKinematics {
 	Vec3   relativeAngularVelocity { 0, 0, 0 }; // body 2 - body 1 [rad/s]
 	double dt { 0 };                            // time step [s]
 	double rollingInertia { 0 };                // effective moment of inertia for relative rolling about the contact [kg m^2]
+	double twistingInertia { 0 };               // the same for relative spin about the normal through the contact [kg m^2]
 	double parallelStiffness { 0 };             // normal stiffness of the other contacts between the same two bodies [N/m]: the
 	                                            // dashpots act in parallel, this one sees the share kn / (kn + parallel) of the mass
 	bool bookEnergy { true };                   // fill ContactForces::energy (YADE's O.trackEnergy); the forces do not depend on it
@@ -90,15 +96,18 @@ struct ContactHistory {
 	Vec3         elasticShearForce { 0, 0, 0 }; // [N]
 	Vec3         rollingMoment { 0, 0, 0 };     // spring part [N m]
 	NormalSpring normal;
-	double       shearStiffness { 0 };   // ks of the previous step [N/m] (0: none yet)
-	double       rollingStiffness { 0 }; // kr of the previous step [N m/rad] (0: none yet)
-	double       age { 0 };              // how long the contact has lasted before this step [s]
+	double       shearStiffness { 0 };    // ks of the previous step [N/m] (0: none yet)
+	double       rollingStiffness { 0 };  // kr of the previous step [N m/rad] (0: none yet)
+	double       twistingMoment { 0 };    // spring part of the twisting moment on body 2, along the normal [N m]
+	double       twistingStiffness { 0 }; // kt of the previous step [N m/rad] (0: none yet)
+	double       age { 0 };               // how long the contact has lasted before this step [s]
 	// The dashpots' forces of the previous step (on body 2; normal: along the normal): their dissipation over the step
 	// is the trapezoid of the previous and the new force times the step's velocity, which is what YADE's leapfrog
 	// integrator makes them do (the new force alone would count it with an error of first order in dt).
 	double previousNormalDamping { 0 };        // [N]
 	Vec3   previousShearDamping { 0, 0, 0 };   // [N]
 	Vec3   previousRollingDamping { 0, 0, 0 }; // [N m]; the new one is left here
+	double previousTwistingDamping { 0 };      // [N m], along the normal; the new one is left here
 };
 
 // What a step of a contact did to the energy [J], for YADE's energy tracker.
@@ -110,14 +119,15 @@ struct ContactEnergy {
 	double shearDamping { 0 };    // by the shear dashpot
 	double friction { 0 };        // by Coulomb sliding
 	double rolling { 0 };         // by the rolling dashpot and the rolling spring's plastic limit
+	double twisting { 0 };        // by the twisting dashpot and full slip in twist
 };
 
 struct ContactForces {
-	Vec3          normalForce { 0, 0, 0 };   // on body 2 [N]
-	Vec3          shearForce { 0, 0, 0 };    // on body 2 [N]
-	Vec3          rollingMoment { 0, 0, 0 }; // on body 2 [N m]
-	double        normalStiffness { 0 };     // tangent kn [N/m], for time-step estimates
-	double        shearStiffness { 0 };      // ks [N/m]
+	Vec3          normalForce { 0, 0, 0 }; // on body 2 [N]
+	Vec3          shearForce { 0, 0, 0 };  // on body 2 [N]
+	Vec3          moment { 0, 0, 0 };      // rolling and twisting resistance on body 2 [N m]
+	double        normalStiffness { 0 };   // tangent kn [N/m], for time-step estimates
+	double        shearStiffness { 0 };    // ks [N/m]
 	bool          sliding { false };
 	ContactEnergy energy;
 };

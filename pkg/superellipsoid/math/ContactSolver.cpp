@@ -507,6 +507,15 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 	return c;
 }
 
+double overlapDepth(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2)
+{
+	if (!mayOverlap(s1, p1, s2, p2)) return 0;
+	PairWarmStart      cold;
+	const ContactPoint c     = superellipsoidPair(s1, p1, s2, p2, cold);
+	const double       depth = c.converged ? c.depth : separatingAxisContact(s1, p1, s2, p2).depth;
+	return depth > 0 ? depth : 0;
+}
+
 ContactPoint superellipsoidPlane(const ShapeParams& s, const Pose& p, const Vec3& planePoint, const Vec3& planeNormal)
 {
 	const Mat3   R = p.orientation.toRotationMatrix();

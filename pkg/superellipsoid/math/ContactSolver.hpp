@@ -70,6 +70,10 @@ ContactPoint superellipsoidPair(
 // depth/2 normal (not on the surfaces). `converged` stays true, iterations 0.
 ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& hintAxis = Vec3::Zero());
 
+// How deep two placed super-ellipsoids overlap [m]: the pair's depth (cold start; the separating-axis contact where it
+// does not converge), 0 when they do not overlap. For placing bodies, e.g. a cloud that must not overlap.
+double overlapDepth(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2);
+
 // A super-ellipsoid (body 2) against the plane through planePoint with unit normal planeNormal, the half-space behind
 // the plane being solid; body 1 is the plane. Deepest point = support point along -planeNormal; depth measured along
 // planeNormal; contactPoint = the deepest point; normal = planeNormal.

@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <superellipsoid/math/ContactSolver.hpp>
 #include <superellipsoid/math/SurfaceMesh.hpp>
 
 namespace yade {
@@ -54,6 +55,17 @@ boost::python::tuple Superellipsoid::surfaceMesh(int subdivisions) const
 	for (const auto& t : mesh.triangles)
 		triangles.append(boost::python::make_tuple(t[0], t[1], t[2]));
 	return boost::python::make_tuple(vertices, triangles);
+}
+
+Real Superellipsoid::overlapDepth(
+        const Vector3r&       position,
+        const Quaternionr&    orientation,
+        const Superellipsoid& other,
+        const Vector3r&       otherPosition,
+        const Quaternionr&    otherOrientation) const
+{
+	const sqmath::Pose mine { toMath(position), toMath(orientation.normalized()) }, theirs { toMath(otherPosition), toMath(otherOrientation.normalized()) };
+	return sqmath::overlapDepth(shapeParams, mine, other.params(), theirs);
 }
 
 namespace functorErrors {

@@ -26,6 +26,12 @@ public:
 	Vector3r surfacePoint(Real eta, Real omega) const;
 	// (vertices, triangles): the closed surface mesh of sqmath::surfaceMesh, local frame, for Python (VTK export).
 	boost::python::tuple surfaceMesh(int subdivisions) const;
+	Real                 overlapDepth(
+	                        const Vector3r&       position,
+	                        const Quaternionr&    orientation,
+	                        const Superellipsoid& other,
+	                        const Vector3r&       otherPosition,
+	                        const Quaternionr&    otherOrientation) const;
 
 
 private:
@@ -57,6 +63,8 @@ private:
 		     "Closed triangle mesh of the surface in local coordinates: (vertices [m] as a list of Vector3, triangles as a list of vertex index triples wound counter-clockwise seen from outside). Every edge is shared by two triangles and no vertex is repeated. The vertices are a box lattice (``subdivisions`` cells along the shortest half-length, proportionally more along the others, at most twice) projected onto the surface, evenly spread on round and blocky shapes; the enclosed volume is within 1 % of :yref:`volume<Superellipsoid.volume>` at the default 12. ValueError outside 1 to 64.")
 		.def("boundingRadius", &Superellipsoid::boundingRadius, "Radius of the smallest sphere centred on the body enclosing the shape [m].")
 		.def("isSphere", &Superellipsoid::isSphere, "True when a = b = c and s1 = s2 = 2.")
+		.def("overlapDepth", &Superellipsoid::overlapDepth, (boost::python::arg("position"), boost::python::arg("orientation"), boost::python::arg("other"), boost::python::arg("otherPosition"), boost::python::arg("otherOrientation")),
+		     "How deep this shape, placed at position [m] with orientation (local to global), and ``other``, placed at otherPosition with otherOrientation, overlap [m]: the contact solver's depth from a cold start (the separating-axis overlap where it does not converge, which never misses an overlap), 0 when they do not overlap. For placing bodies without overlaps; ``superellipsoid.pack`` uses it.")
 	);
 	// clang-format on
 	REGISTER_CLASS_INDEX(Superellipsoid, Shape);

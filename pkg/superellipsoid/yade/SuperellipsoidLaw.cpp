@@ -55,16 +55,22 @@ namespace {
 		return aboutCentre + s.mass * branch.cross(axis).squaredNorm();
 	}
 
-	// Effective inertia of relative rolling about the contact, 1/I_r = 1/I_1 + 1/I_2, of the bodies that carry the masses
-	// of members 1 and 2 (the geometry's branches start at the members' centres, body 2's periodic image included).
-	Real rollingInertia(const Body& member1, const Body& carrier1, const Body& member2, const Body& carrier2, const SuperellipsoidGeom& g)
+	// Effective inertia of relative rotation about `axis` (unit) through the contact, 1/I = 1/I_1 + 1/I_2, of the bodies
+	// that carry the masses of members 1 and 2 (the geometry's branches start at the members' centres, body 2's
+	// periodic image included).
+	Real
+	relativeInertia(const Body& member1, const Body& carrier1, const Body& member2, const Body& carrier2, const SuperellipsoidGeom& g, const Vector3r& axis)
 	{
-		Vector3r rolling = g.relativeAngularVelocity - g.relativeAngularVelocity.dot(g.normal) * g.normal;
-		if (rolling.squaredNorm() == 0) return 0;
-		rolling.normalize();
 		const Vector3r branch1 = &member1 == &carrier1 ? g.branch1 : g.branch1 + (member1.state->pos - carrier1.state->pos);
 		const Vector3r branch2 = &member2 == &carrier2 ? g.branch2 : g.branch2 + (member2.state->pos - carrier2.state->pos);
-		return 1 / (1 / inertiaAboutContact(carrier1, branch1, rolling) + 1 / inertiaAboutContact(carrier2, branch2, rolling));
+		return 1 / (1 / inertiaAboutContact(carrier1, branch1, axis) + 1 / inertiaAboutContact(carrier2, branch2, axis));
+	}
+
+	// About the direction of relative rolling (0 when there is none).
+	Real rollingInertia(const Body& member1, const Body& carrier1, const Body& member2, const Body& carrier2, const SuperellipsoidGeom& g)
+	{
+		const Vector3r rolling = g.relativeAngularVelocity - g.relativeAngularVelocity.dot(g.normal) * g.normal;
+		return rolling.squaredNorm() == 0 ? 0 : relativeInertia(member1, carrier1, member2, carrier2, g, rolling.normalized());
 	}
 
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
@@ -81,6 +87,8 @@ namespace {
 			phys.stiffnessRadius   = before->stiffnessRadius;
 			phys.ks                = before->ks;
 			phys.rollingStiffness  = before->rollingStiffness;
+			phys.twistingMoment    = before->twistingMoment;
+			phys.twistingStiffness = before->twistingStiffness;
 			phys.age               = before->age;
 		}
 	}
@@ -142,7 +150,8 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	phys->linear                 = linear;
 	phys->rollingFriction        = rollingFriction;
 	phys->rollingDamping         = rollingDamping;
-	phys->overlapRelaxation      = overlapRelaxation;
+	if (twistingResistance) phys->twistingModulus = 1 / (2 * (1 + mat1.poisson) / mat1.young + 2 * (1 + mat2.poisson) / mat2.young);
+	phys->overlapRelaxation = overlapRelaxation;
 	if (linear) {
 		phys->linearNormalStiffness = normalStiffness;
 		phys->linearShearStiffness  = shearStiffnessRatio * normalStiffness;
@@ -174,6 +183,7 @@ namespace {
 		p.friction          = phys.tangensOfFrictionAngle;
 		p.rollingFriction   = phys.rollingFriction;
 		p.rollingDamping    = phys.rollingDamping;
+		p.twistingModulus   = phys.twistingModulus;
 		p.overlapRelaxation = phys.overlapRelaxation;
 		return p;
 	}
@@ -189,26 +199,32 @@ namespace {
 		h.normal            = { phys.elasticOverlap, phys.forceCoefficient, phys.forceExponent, phys.stiffnessRadius };
 		h.shearStiffness    = phys.ks;
 		h.rollingStiffness  = phys.rollingStiffness;
+		h.twistingMoment    = phys.twistingMoment;
+		h.twistingStiffness = phys.twistingStiffness;
 		h.age               = phys.age;
 		if (dashpots && phys.forceCoefficient > 0) {
-			h.previousNormalDamping  = phys.normalForce.norm() - h.normal.force();
-			h.previousShearDamping   = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
-			h.previousRollingDamping = toMath(geom.rotateTangential(phys.rollingDampingMoment));
+			h.previousNormalDamping   = phys.normalForce.norm() - h.normal.force();
+			h.previousShearDamping    = toMath(geom.rotateTangential(phys.shearForce - phys.elasticShearForce));
+			h.previousRollingDamping  = toMath(geom.rotateTangential(phys.rollingDampingMoment));
+			h.previousTwistingDamping = phys.twistingDampingMoment;
 		}
 		return h;
 	}
 
 	void keepHistory(SuperellipsoidSpringPhys& phys, const sqmath::ContactHistory& h)
 	{
-		phys.elasticShearForce    = toYade(h.elasticShearForce);
-		phys.rollingMoment        = toYade(h.rollingMoment);
-		phys.elasticOverlap       = h.normal.overlap;
-		phys.forceCoefficient     = h.normal.coefficient;
-		phys.forceExponent        = h.normal.exponent;
-		phys.stiffnessRadius      = h.normal.radius;
-		phys.rollingStiffness     = h.rollingStiffness;
-		phys.age                  = h.age;
-		phys.rollingDampingMoment = toYade(h.previousRollingDamping);
+		phys.elasticShearForce     = toYade(h.elasticShearForce);
+		phys.rollingMoment         = toYade(h.rollingMoment);
+		phys.elasticOverlap        = h.normal.overlap;
+		phys.forceCoefficient      = h.normal.coefficient;
+		phys.forceExponent         = h.normal.exponent;
+		phys.stiffnessRadius       = h.normal.radius;
+		phys.rollingStiffness      = h.rollingStiffness;
+		phys.twistingMoment        = h.twistingMoment;
+		phys.twistingStiffness     = h.twistingStiffness;
+		phys.twistingDampingMoment = h.previousTwistingDamping;
+		phys.age                   = h.age;
+		phys.rollingDampingMoment  = toYade(h.previousRollingDamping);
 	}
 
 	// Work [J] that moving bodies which the integrator does not move by forces (walls, facets turned by a
@@ -271,6 +287,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 		k.parallelStiffness = std::max(Real(0), previous->stiffnessBetween(carrier1.id, carrier2.id) - phys.kn);
 	if (previous && springNotMade(phys) && dynamic_cast<const Facet*>(b1->shape.get())) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
 	k.rollingInertia          = phys.rollingFriction > 0 ? rollingInertia(*b1, carrier1, *b2, carrier2, geom) : 0;
+	k.twistingInertia         = phys.twistingModulus > 0 ? relativeInertia(*b1, carrier1, *b2, carrier2, geom, geom.normal) : 0;
 	k.relativeVelocity        = toMath(geom.relativeVelocity);
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
 	k.dt                      = scene->dt;
@@ -287,7 +304,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	if (scene->trackEnergy) {
 		energy.add(*scene, f.energy); // the tangential springs' energy released at the end included
 		energy.addBoundaryWork(
-		        *scene, scene->dt * boundaryWork(*b1, carrier1, *b2, carrier2, geom, phys.normalForce + phys.shearForce, toYade(f.rollingMoment)));
+		        *scene, scene->dt * boundaryWork(*b1, carrier1, *b2, carrier2, geom, phys.normalForce + phys.shearForce, toYade(f.moment)));
 	}
 	// A contact ends when the bodies part and its normal spring is released (the elastic overlap may outlast the
 	// geometric one by its drift: the force still pushes until the energy is given back).
@@ -296,7 +313,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 
 	// The force on body 2 acts at the contact point; body 1 gets the reaction.
 	const Vector3r force  = phys.normalForce + phys.shearForce;
-	const Vector3r moment = toYade(f.rollingMoment);
+	const Vector3r moment = toYade(f.moment);
 	scene->forces.addForce(b2->id, force);
 	scene->forces.addTorque(b2->id, geom.branch2.cross(force) + moment);
 	scene->forces.addForce(b1->id, -force);
@@ -311,13 +328,14 @@ namespace {
 		shearDampingTerm,
 		frictionTerm,
 		rollingTerm,
+		twistingTerm,
 		relaxationTerm,
 		stiffnessTerm,
 		boundaryTerm,
 		energyTerms
 	};
-	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip",    "shearDampDissip",           "plastDissip",
-		                                       "rollDissip",     "overlapRelaxation", "tangentialStiffnessChange", "boundaryWork" };
+	const char* const energyNames[energyTerms] = { "elastPotential", "normDampDissip",    "shearDampDissip",           "plastDissip", "rollDissip",
+		                                       "twistDissip",    "overlapRelaxation", "tangentialStiffnessChange", "boundaryWork" };
 }
 
 void ContactEnergyTracker::lookUpIds(Scene& scene)
@@ -338,7 +356,7 @@ void ContactEnergyTracker::lookUpIds(Scene& scene)
 void ContactEnergyTracker::add(Scene& scene, const sqmath::ContactEnergy& e)
 {
 	lookUpIds(scene);
-	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling, e.relaxation, e.stiffnessChange };
+	const Real values[] = { e.elastic, e.normalDamping, e.shearDamping, e.friction, e.rolling, e.twisting, e.relaxation, e.stiffnessChange };
 	for (int t = 0; t <= stiffnessTerm; ++t)
 		if (values[t] != 0 || t == elasticTerm) scene.energy->energies.add(ids[t], values[t]);
 }
@@ -471,6 +489,8 @@ void ContactBookkeeper::recordContacts(PreviousContacts& record) const
 			          phys->stiffnessRadius,
 			          phys->ks,
 			          phys->rollingStiffness,
+			          phys->twistingMoment,
+			          phys->twistingStiffness,
 			          phys->age });
 	}
 }

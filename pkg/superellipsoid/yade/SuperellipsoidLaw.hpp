@@ -61,6 +61,10 @@ public:
 		((Real, stiffnessRadius, 0, , "The Hertz radius R* [m] from which forceCoefficient was made; a new radius from the geometry remakes the spring at the same stored energy."))
 		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
 		((Vector3r, rollingDampingMoment, Vector3r::Zero(), , "Dashpot part of the rolling resistance moment on body 2 in the last step [N m]."))
+		((Real, twistingModulus, 0, , "Shear modulus G_t = 1/(1/G1 + 1/G2) of the twisting resistance [Pa] (set by the Ip2; 0: none)."))
+		((Real, twistingMoment, 0, , "Spring part of the twisting moment on body 2, along the normal [N m] (history)."))
+		((Real, twistingStiffness, 0, , "Stiffness k_t of the twisting spring in the last step [N m/rad]."))
+		((Real, twistingDampingMoment, 0, , "Dashpot part of the twisting moment on body 2 in the last step, along the normal [N m]."))
 		((Real, age, 0, , "How long the contact has lasted [s].")),
 		createIndex();
 	);
@@ -92,6 +96,7 @@ public:
 		((Real, shearStiffnessRatio, 0.5, , "ks/kn of the linear model [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (elastic-plastic spring-dashpot of Ai et al. 2011, model C: k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n); 0 disables it."))
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
+		((bool, twistingResistance, false, , "Resist relative spin about the contact normal (a top spinning on a corner, a block pivoting on a face) as Coulomb friction over Hertz's contact area does (Lubkin 1951; Johnson 1985, sec. 7.4): a spring k_t = 16/3 G_t a^3 (G_t = 1/(1/G1 + 1/G2), a = sqrt(a b) of the contact ellipse) up to full slip at |M| = 3 pi/16 mu F_n a, with the shear dashpot's ratio while it sticks; no new material parameter. False (YADE's Hertz-Mindlin): spin about the normal is free."))
 		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, Attr::noSave, "Once a super-ellipsoid contact has lasted two contact durations t_c = pi sqrt(m* / k_n), its elastic overlap (:yref:`SuperellipsoidPhys.elasticOverlap`) relaxes to the geometric overlap at the rate dt / (overlapRelaxation t_c) [-]: a collision keeps its energy, while a contact that lasts and whose Hertz radius keeps changing (a blocky particle rocking on its rounded edges) cannot drift away from the geometry; the energy this takes out of (or puts into) the springs is booked in O.energy as overlapRelaxation. <= 0: never (energy exact, the overlaps may drift apart). Not saved (scenes saved before it existed still load): ``O.load`` restores the default; the contacts keep the value they were made with."))
 		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (e.g. :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution for YADE's ScGeom functors); None (as in ``engines()``): such contacts are an error."))
 	);
@@ -108,7 +113,7 @@ public:
 	struct FacetContact {
 		Body::id_t facet;
 		Vector3r   normal, elasticShearForce, rollingMoment;
-		Real       elasticOverlap, forceCoefficient, forceExponent, stiffnessRadius, ks, rollingStiffness, age;
+		Real       elasticOverlap, forceCoefficient, forceExponent, stiffnessRadius, ks, rollingStiffness, twistingMoment, twistingStiffness, age;
 	};
 	explicit PreviousContacts(long iter)
 	        : iter(iter)
@@ -133,6 +138,7 @@ private:
 
 // Adds each contact's energy terms to YADE's energy tracker (O.energy) under YADE's names: elastPotential (stored in the
 // contacts' springs), normDampDissip, shearDampDissip, plastDissip (Coulomb sliding), rollDissip (rolling resistance),
+// twistDissip (twisting resistance),
 // overlapRelaxation (what the relaxation of elastic overlaps took out of the springs), tangentialStiffnessChange (what
 // the changes of the tangential springs' stiffness took out of them) and boundaryWork (minus the work of walls and facets moved kinematically, as gravWork). Safe inside the interaction
 // loop: the names' ids are looked up once per step, serially.
@@ -144,7 +150,7 @@ public:
 private:
 	void               lookUpIds(Scene& scene);
 	std::atomic<long>  lookedUpAt { -1 }; // the step whose ids are valid (O.energy.clear() forgets the names)
-	std::array<int, 8> ids {};
+	std::array<int, 9> ids {};
 };
 
 // Per-thread counts of the contacts a law met in the last interaction loop, in all and in the first piece of the loop's
@@ -183,7 +189,7 @@ public:
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
 		"Contact law of super-ellipsoids: Hertz-Mindlin no-slip (F_n = 4/3 E* sqrt(R*) delta^1.5, k_s = 8 G* sqrt(a b)) or "
 		"linear spring-dashpot per :yref:`SuperellipsoidPhys.linear`, viscous damping c = 2 beta sqrt(m* k) in both directions, "
-		"Coulomb friction, optional rolling resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`, a b = :yref:`SuperellipsoidGeom.contactRadius` delta. The mass m* is the reduced mass "
+		"Coulomb friction, optional rolling and twisting resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`, a b = :yref:`SuperellipsoidGeom.contactRadius` delta. The mass m* is the reduced mass "
 		"of the two bodies, a clump member's being its clump's; when several contacts join the same two bodies (members of a clump, "
 		"see :yref:`ContactBookkeeper`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
 		"group has the requested restitution. A new contact of a particle with a facet takes over the shear history of its "
@@ -193,7 +199,7 @@ public:
 		"advances with the relative normal velocity at the contact point and is remade at the same stored energy when the Hertz "
 		"radius changes, so that an elastic collision returns the energy it took (spheres use the geometric overlap itself, an "
 		"exact potential); the tangential springs are incremental, as YADE's Hertz-Mindlin. With ``O.trackEnergy`` every "
-		"contact feeds ``O.energy``: elastPotential, normDampDissip, shearDampDissip, plastDissip, rollDissip, overlapRelaxation, "
+		"contact feeds ``O.energy``: elastPotential, normDampDissip, shearDampDissip, plastDissip, rollDissip, twistDissip, overlapRelaxation, "
 		"tangentialStiffnessChange and boundaryWork (minus the work of walls and facets moved kinematically). "
 		"A contact is removed when the bodies parted and its spring is released.");
 	// clang-format on
