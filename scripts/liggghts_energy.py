@@ -44,6 +44,7 @@ every kind and shape) and the LIGGGHTS decks in ``<out>/liggghts/<run>/`` (``in.
 """
 import argparse
 import datetime
+import inspect
 import json
 import math
 import os
@@ -188,12 +189,12 @@ def liggghtsVersion(log):
 
 
 def thermoRows(log):
-	"""The thermo rows of a log as dicts keyed by the header's names (Step, c_ke, ...), all runs in order."""
+	"""The thermo rows of a log as dicts keyed by the header's names without c_ or v_ (Step, ke, ...), all runs in order."""
 	rows, header = [], None
 	for line in log.splitlines():
 		words = line.split()
 		if words and words[0] == 'Step':
-			header = words
+			header = [re.sub(r'^[cv]_', '', w) for w in words]  # LIGGGHTS prints c_ke as ke
 			continue
 		if header is None:
 			continue
@@ -450,15 +451,15 @@ def peerGas(folder, executable, n, dt):
 	rows = {int(r['Step']): r for r in thermoRows(log)}
 	contacts = dumpedContacts(os.path.join(folder, 'contacts.dump'))
 	steps = sorted(s for s in rows if s in contacts)
-	energy0 = rows[0]['c_ke'] + rows[0]['c_erot']
+	energy0 = rows[0]['ke'] + rows[0]['erot']
 	seen, last, deviations = 0, set(), []
 	for s in steps[1:]:
 		now = set((i, j) for i, j, f, d in contacts[s])
 		seen, last = seen + len(now - last), now
 		elastic = sum(0.4 * f * d for i, j, f, d in contacts[s])
-		deviations.append((rows[s]['c_ke'] + rows[s]['c_erot'] + elastic) / energy0 - 1)
+		deviations.append((rows[s]['ke'] + rows[s]['erot'] + elastic) / energy0 - 1)
 	end = rows[steps[-1]]
-	kinetic = end['c_ke'] + end['c_erot']
+	kinetic = end['ke'] + end['erot']
 	return {
 	        'timeStep': dt,
 	        'steps': steps[-1],
@@ -469,7 +470,7 @@ def peerGas(folder, executable, n, dt):
 	        'kineticChange': kinetic / energy0 - 1,
 	        'largestDeviation': max(deviations, key=abs),
 	        'collisionsPerParticle': 2.0 * seen / n,
-	        'rotationalShare': end['c_erot'] / kinetic,
+	        'rotationalShare': end['erot'] / kinetic,
 	        'contactsAtEnd': len(last),
 	        'wallSeconds': wall,
 	        'version': liggghtsVersion(log)
@@ -574,8 +575,9 @@ def restTime(times, ratios, rest):
 	return above[-1] if above else 0.0
 
 
-def dropFigures(times, ratios, rotational, heights, options, dt, wall):
-	"""The run's figures from its samples of Ek/(M g D), the rotational share and the centre height."""
+def dropFigures(times, ratios, rotational, heights, spin, options, dt, wall):
+	"""The run's figures from its samples of Ek/(M g D), the rotational share and the centre height, and the angular
+	velocity at the end (`spin`, global [rad/s])."""
 	every = max(1, int(round(0.01 / options.sample_time)))  # the series in the JSON every 10 ms
 	return {
 	        'timeStep': dt,
@@ -584,20 +586,22 @@ def dropFigures(times, ratios, rotational, heights, options, dt, wall):
 	        'finalTime': times[-1],
 	        'finalRotationalShare': rotational[-1],
 	        'finalHeight': heights[-1],
+	        'finalAngularVelocity': list(spin),
+	        'finalSpinVertical': abs(spin[2]) / math.sqrt(sum(w * w for w in spin)) if any(spin) else 0.0,
 	        'largestRatio': max(ratios),
 	        'series': [[times[i], ratios[i]] for i in range(0, len(times), every)],
 	        'wallSeconds': wall
 	}
 
 
-def pluginDrop(shape, rollingFriction, options):
-	"""The plugin's drop (floor: a wall at z = 0); returns its figures."""
+def pluginDrop(shape, settings, options):
+	"""The plugin's drop (floor: a wall at z = 0) with these engines() settings; returns its figures."""
 	centre, half, ori, mass, diameter = dropStart(shape, options)
 	O.resetThisScene()
 	mat = O.materials.append(FrictMat(young=YOUNG, poisson=POISSON, density=DENSITY, frictionAngle=math.atan(0.5)))
 	O.bodies.append(utils.wall((0, 0, 0), axis=2, sense=1, material=mat))
 	particle = O.bodies.append(superellipsoid(centre, half, (DROP_INDEX, DROP_INDEX), ori, mat))
-	O.engines = engines(gravity=(0, 0, -GRAVITY), restitution=0.5, rollingFriction=rollingFriction)
+	O.engines = engines(gravity=(0, 0, -GRAVITY), restitution=0.5, **settings)
 	O.dt = criticalTimeStep()
 	sample = max(1, int(round(options.sample_time / O.dt)))
 	steps = int(math.ceil(options.drop_time / O.dt / sample)) * sample
@@ -615,8 +619,9 @@ def pluginDrop(shape, rollingFriction, options):
 	sampleEvery(sample, sampler)
 	start = time.perf_counter()
 	O.run(steps + 1, True)
-	figures = dropFigures(times, ratios, rotational, heights, options, O.dt, time.perf_counter() - start)
-	figures.update({'mass': mass, 'diameter': diameter, 'startHeight': centre[2]})
+	spin = O.bodies[particle].state.angVel
+	figures = dropFigures(times, ratios, rotational, heights, (spin[0], spin[1], spin[2]), options, O.dt, time.perf_counter() - start)
+	figures.update({'engines': settings, 'mass': mass, 'diameter': diameter, 'startHeight': centre[2]})
 	return figures
 
 
@@ -633,9 +638,11 @@ def dropDeck(shape, dt, steps, sample, radii, rollingFriction, options):
 	        'fix gravity all gravity %r vector 0 0 -1' % GRAVITY,
 	        'compute ke all ke',
 	        'compute erot all erotate/superquadric',
+	        'compute omega all property/atom omegax omegay omegaz',
+	        'compute spin all reduce sum c_omega[1] c_omega[2] c_omega[3]',  # of the one particle
 	        'variable height equal z[1]',
 	        'variable mass equal mass[1]',
-	        'thermo_style custom step c_ke c_erot v_height v_mass',
+	        'thermo_style custom step c_ke c_erot v_height v_mass c_spin[1] c_spin[2] c_spin[3]',
 	        'thermo_modify format float %.15g norm no',
 	        'thermo %d' % sample,
 	        'run %d' % steps,
@@ -650,27 +657,42 @@ def peerDrop(folder, executable, shape, dt, options):
 	rows = [r for r in thermoRows(log) if r['Step'] > 0]
 	scale = mass * GRAVITY * diameter
 	times = [r['Step'] * dt for r in rows]
-	kinetic = [r['c_ke'] + r['c_erot'] for r in rows]
+	kinetic = [r['ke'] + r['erot'] for r in rows]
 	figures = dropFigures(
-	        times, [k / scale for k in kinetic], [r['c_erot'] / k if k > 0 else 0.0 for r, k in zip(rows, kinetic)], [r['v_height'] for r in rows], options,
-	        dt, wall
+	        times, [k / scale for k in kinetic], [r['erot'] / k if k > 0 else 0.0 for r, k in zip(rows, kinetic)], [r['height'] for r in rows],
+	        [rows[-1]['spin[%d]' % k] for k in (1, 2, 3)], options, dt, wall
 	)
-	figures.update({'mass': rows[-1]['v_mass'], 'massOverPlugin': rows[-1]['v_mass'] / mass, 'diameter': diameter, 'version': liggghtsVersion(log)})
+	figures.update({'mass': rows[-1]['mass'], 'massOverPlugin': rows[-1]['mass'] / mass, 'diameter': diameter, 'version': liggghtsVersion(log)})
 	return figures
 
 
 def dropTest(options, result, save):
-	"""Every shape: the plugin without and with rolling resistance, then the LIGGGHTS runs."""
+	"""Every shape: the plugin without and with rolling resistance (and without twisting resistance where engines() has
+	it), then the LIGGGHTS runs."""
 	result['drop'] = {}
+	twisting = 'twistingResistance' in inspect.signature(engines).parameters
+	result['pluginTwistingResistance'] = twisting
+	plugins = [('plugin', {}), ('plugin, rolling %g' % options.rolling_friction, {'rollingFriction': options.rolling_friction})]
+	if twisting:  # its default on: also without it, the physics of LIGGGHTS's Hertz-Mindlin
+		plugins += [
+		        ('plugin, no twisting', {
+		                'twistingResistance': False
+		        }),
+		        (
+		                'plugin, rolling %g, no twisting' % options.rolling_friction, {
+		                        'rollingFriction': options.rolling_friction,
+		                        'twistingResistance': False
+		                }
+		        ),
+		]
 	peers = [(radii, None) for radii in options.peers]
 	if not options.no_peer_rolling:
 		peers.append(('volume', options.rolling_friction))
 	for shape in options.shapeList:
 		entry = {'halfLengths': SHAPES[shape], 'shapeIndices': (DROP_INDEX, DROP_INDEX), 'runs': {}}
 		result['drop'][shape] = entry
-		for rolling in (0.0, options.rolling_friction):
-			name = 'plugin' if rolling == 0 else 'plugin, rolling %g' % rolling
-			run = pluginDrop(shape, rolling, options)
+		for name, settings in plugins:
+			run = pluginDrop(shape, settings, options)
 			entry['runs'][name] = run
 			entry.setdefault('timeStep', run['timeStep'])
 			printDrop(shape, name, run)
@@ -698,8 +720,10 @@ def dropTest(options, result, save):
 def printDrop(shape, name, run):
 	rest = 'at rest after %.3f s' % run['restTime'] if run['restTime'] is not None else 'not at rest'
 	print(
-	        "    %s drop, %s: %s, Ek/(M g D) %.2e at %.2f s, rotational share %.2f, centre at %.2f mm, %.1f s wall" %
-	        (shape, name, rest, run['finalRatio'], run['finalTime'], run['finalRotationalShare'], 1e3 * run['finalHeight'], run['wallSeconds']),
+	        "    %s drop, %s: %s, Ek/(M g D) %.2e at %.2f s, rotational share %.2f, |w| %.3g rad/s (vertical %.2f), centre at %.2f mm, %.1f s wall" % (
+	                shape, name, rest, run['finalRatio'], run['finalTime'], run['finalRotationalShare'],
+	                math.sqrt(sum(w * w for w in run['finalAngularVelocity'])), run['finalSpinVertical'], 1e3 * run['finalHeight'], run['wallSeconds']
+	        ),
 	        flush=True
 	)
 
@@ -735,23 +759,40 @@ def gasTable(gas):
 
 def dropTable(drop, options):
 	lines = [
-	        "| particle | run | time to rest (Ek/(M g D) < %g) | x plugin's | Ek/(M g D) at the end | rotational share | centre at the end [mm] |" %
-	        options.rest,
-	        "|---|---|---|---|---|---|---|",
+	        "| particle | run | time to rest (Ek/(M g D) < %g) | x plugin's | Ek/(M g D) at the end | rotational share | |w| [rad/s] (vertical share) |"
+	        " centre at the end [mm] |" % options.rest,
+	        "|---|---|---|---|---|---|---|---|",
 	]
 	for shape, entry in drop.items():
 		reference = entry['runs'].get('plugin', {}).get('restTime')
 		for name, run in entry['runs'].items():
 			if 'error' in run:
-				lines.append("| %s | %s | failed | | | | |" % (shape, name))
+				lines.append("| %s | %s | failed | | | | | |" % (shape, name))
 				continue
 			rest = '%.3f s' % run['restTime'] if run['restTime'] is not None else 'not by %.2f s' % run['finalTime']
 			ratio = '%.2f' % (run['restTime'] / reference) if run['restTime'] is not None and reference else ''
 			lines.append(
-			        "| %s | %s | %s | %s | %.2e | %.2f | %.2f |" %
-			        (shape, name, rest, ratio, run['finalRatio'], run['finalRotationalShare'], 1e3 * run['finalHeight'])
+			        "| %s | %s | %s | %s | %.2e | %.2f | %.3g (%.2f) | %.2f |" % (
+			                shape, name, rest, ratio, run['finalRatio'], run['finalRotationalShare'],
+			                math.sqrt(sum(w * w for w in run['finalAngularVelocity'])), run['finalSpinVertical'], 1e3 * run['finalHeight']
+			        )
 			)
 	return '\n'.join(lines)
+
+
+def pluginCommit():
+	"""The short commit of the checkout the imported superellipsoid package comes from ('+modified' when its tracked
+	files differ from it), '' outside a git checkout."""
+	import superellipsoid
+	folder = os.path.dirname(os.path.abspath(superellipsoid.__file__))
+	try:
+		done = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=folder, capture_output=True, text=True)
+		changed = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no'], cwd=folder, capture_output=True, text=True)
+	except OSError:
+		return ''
+	if done.returncode != 0:
+		return ''
+	return done.stdout.strip() + ('+modified' if changed.stdout.strip() else '')
 
 
 def main():
@@ -765,6 +806,7 @@ def main():
 	        'date': date,
 	        'machine': machine(),
 	        'command': ' '.join(command),
+	        'commit': pluginCommit(),
 	        'options': {k: portable(v) for k, v in vars(options).items() if k != 'executable'},
 	}
 
