@@ -34,16 +34,17 @@ def engines(
 	    values with ValueError); sets the viscous damping of every contact, between the bodies as a whole (a clump's
 	    mass for its members, several member contacts with the same body sharing one dashpot, see ContactBookkeeper).
 	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none, as YADE's and LIGGGHTS'
-	    defaults). It resists the rolling part of the relative rotation. Without it a rounded (blocky) particle can roll
-	    on its rounded edges and corners for ever, as a sphere rolls, since a rolling contact dissipates nothing: a
-	    rounded cube (s = 4, 10 mm, e = 0.5, friction 0.5) dropped tilted on a wall still had Ek/(M g D) = 0.03 after 3 s.
-	    Blocky shapes that must come to rest should take 0.05 or more: the same cube, and a rod of aspect 3, then rest
-	    (Ek/(M g D) < 1e-8) within 0.3 s.
+	    defaults; :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.rollingFriction`). Without it a rounded (blocky)
+	    particle can roll and rock on its rounded edges and corners for ever, as a sphere rolls, since a rolling point
+	    contact dissipates nothing. Blocky shapes that must come to rest should take 0.1: a rounded cube (s = 4, 10 mm,
+	    e = 0.5, friction 0.5) and a rod of aspect 3 dropped tilted on a wall then rest (Ek/(M g D) < 1e-8) within
+	    0.37 s (tests/checks/checkContactSettling.py, three tilts each); without it the cube still had Ek/(M g D) =
+	    0.04-0.08 after 1 s, and at 0.05 the rod still rocked on its nearly flat side at ~1e-6.
 	:param bool twistingResistance: resist relative spin about the contact normal as Coulomb friction over Hertz's
 	    contact area does (Lubkin 1951; :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.twistingResistance`); no new
 	    parameter, the friction coefficient and the contact radius set it. Without it (YADE's and LIGGGHTS' Hertz-Mindlin)
-	    a particle can spin on a corner, or on a face touched at one point, like a top: with rollingFriction 0.05 the cube
-	    above kept spinning at 5.8 rad/s after 5 s.
+	    a particle can spin on a corner, or on a face touched at one point, like a top: the cube above, with
+	    rollingFriction 0.1, still had Ek/(M g D) up to 2e-3 after 1 s.
 	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-]; None:
 	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).

@@ -163,18 +163,18 @@ namespace {
 		return spring + damping;
 	}
 
-	// Rolling resistance (Ai et al. 2011, model C): spring kr = 2.25 kn mu_r^2 R*^2 capped at |M| <= mu_r R* Fn, dashpot
-	// 2 eta_r sqrt(I_r kr).
+	// Rolling resistance (Ai et al. 2011, model C, its R* the lever R_r): spring kr = 2.25 kn mu_r^2 R_r^2 capped at
+	// |M| <= mu_r R_r Fn, dashpot 2 eta_r sqrt(I_r kr).
 	Vec3 rollingMoment(const ContactParameters& p, const ContactKinematics& k, double kn, double normalForce, ContactHistory& h, ContactEnergy& energy)
 	{
 		const Vec3   rolling = k.relativeAngularVelocity - k.relativeAngularVelocity.dot(k.normal) * k.normal;
-		const double kr      = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.hertzRadius * k.hertzRadius;
+		const double kr      = 2.25 * kn * p.rollingFriction * p.rollingFriction * k.rollingRadius * k.rollingRadius;
 		return resistRotation(
 		        h.rollingMoment,
 		        h.rollingStiffness,
 		        h.previousRollingDamping,
 		        kr,
-		        p.rollingFriction * k.hertzRadius * normalForce,
+		        p.rollingFriction * k.rollingRadius * normalForce,
 		        2 * p.rollingDamping * std::sqrt(k.rollingInertia * kr),
 		        rolling,
 		        k,

@@ -38,7 +38,7 @@ struct ContactParameters {
 	double      dampingNormal { 0 };   // damping ratios beta_n, beta_s [-]
 	double      dampingShear { 0 };
 	double      friction { 0 };                               // Coulomb coefficient tan(phi) [-]
-	double      rollingFriction { 0 };                        // rolling resistance coefficient mu_r [-]; 0 disables it
+	double      rollingFriction { 0 };                        // rolling resistance coefficient mu_r [-] (lever R_r); 0 disables it
 	double      rollingDamping { recommendedRollingDamping }; // rolling dashpot ratio eta_r [-]
 	// Twisting (pivoting) resistance of the contact area to relative spin about the normal, from Coulomb friction over
 	// Hertz's pressure (Lubkin 1951; Johnson 1985, sec. 7.4): spring k_t = 16/3 G_t a^3 up to full slip at
@@ -65,6 +65,7 @@ struct ContactKinematics {
 	Vec3   relativeVelocity { 0, 0, 0 };        // at the contact point, body 2 - body 1 [m/s]
 	Vec3   relativeAngularVelocity { 0, 0, 0 }; // body 2 - body 1 [rad/s]
 	double dt { 0 };                            // time step [s]
+	double rollingRadius { 0 };                 // lever R_r of the rolling resistance [m] (ContactParameters::rollingFriction)
 	double rollingInertia { 0 };                // effective moment of inertia for relative rolling about the contact [kg m^2]
 	double twistingInertia { 0 };               // the same for relative spin about the normal through the contact [kg m^2]
 	double parallelStiffness { 0 };             // normal stiffness of the other contacts between the same two bodies [N/m]: the

@@ -73,6 +73,16 @@ namespace {
 		return rolling.squaredNorm() == 0 ? 0 : relativeInertia(member1, carrier1, member2, carrier2, g, rolling.normalized());
 	}
 
+	// Lever of the rolling resistance: the Hertz radius R*, which is the radius of Ai et al.'s spheres, bounded by the
+	// branches combined as radii, 1/R = 1/|b1| + 1/|b2| (a body that does not move counting as flat): R* of flat faces
+	// grows as the faces' width squared over the overlap, which would give a lever far beyond the bodies and a rolling
+	// spring too stiff for the time step. A sphere's branch is its radius, so spheres keep R*.
+	Real rollingRadius(const Body& carrier1, const Body& carrier2, const SuperellipsoidGeom& g)
+	{
+		const Real inverse = (carrier1.isDynamic() ? 1 / g.branch1.norm() : 0) + (carrier2.isDynamic() ? 1 / g.branch2.norm() : 0);
+		return inverse > 0 ? std::min(g.hertzRadius, 1 / inverse) : g.hertzRadius;
+	}
+
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
 	// contact crossed their shared edge): same plane, so the springs carry over as they are.
 	void inheritCoplanarHistory(
@@ -287,6 +297,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 		k.parallelStiffness = std::max(Real(0), previous->stiffnessBetween(carrier1.id, carrier2.id) - phys.kn);
 	if (previous && springNotMade(phys) && dynamic_cast<const Facet*>(b1->shape.get())) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
 	k.rollingInertia          = phys.rollingFriction > 0 ? rollingInertia(*b1, carrier1, *b2, carrier2, geom) : 0;
+	k.rollingRadius           = phys.rollingFriction > 0 ? rollingRadius(carrier1, carrier2, geom) : 0;
 	k.twistingInertia         = phys.twistingModulus > 0 ? relativeInertia(*b1, carrier1, *b2, carrier2, geom, geom.normal) : 0;
 	k.relativeVelocity        = toMath(geom.relativeVelocity);
 	k.relativeAngularVelocity = toMath(geom.relativeAngularVelocity);
