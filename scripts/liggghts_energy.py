@@ -578,7 +578,7 @@ def restTime(times, ratios, rest):
 def dropFigures(times, ratios, rotational, heights, spin, options, dt, wall):
 	"""The run's figures from its samples of Ek/(M g D), the rotational share and the centre height, and the angular
 	velocity at the end (`spin`, global [rad/s])."""
-	every = max(1, int(round(0.01 / options.sample_time)))  # the series in the JSON every 10 ms
+	every = max(1, int(round(0.05 / options.sample_time)))  # the series in the JSON every 50 ms, 4 digits
 	return {
 	        'timeStep': dt,
 	        'restTime': restTime(times, ratios, options.rest),
@@ -589,7 +589,7 @@ def dropFigures(times, ratios, rotational, heights, spin, options, dt, wall):
 	        'finalAngularVelocity': list(spin),
 	        'finalSpinVertical': abs(spin[2]) / math.sqrt(sum(w * w for w in spin)) if any(spin) else 0.0,
 	        'largestRatio': max(ratios),
-	        'series': [[times[i], ratios[i]] for i in range(0, len(times), every)],
+	        'series': [[round(times[i], 6), float('%.4g' % ratios[i])] for i in range(0, len(times), every)],
 	        'wallSeconds': wall
 	}
 
@@ -758,19 +758,24 @@ def gasTable(gas):
 
 
 def dropTable(drop, options):
+	"""The drop's table; times to rest also as multiples of the plugin's with rolling resistance (its first run that can
+	come to rest), a lower bound (>) for the runs still moving at the end."""
+	referenceName = 'plugin, rolling %g' % options.rolling_friction
 	lines = [
-	        "| particle | run | time to rest (Ek/(M g D) < %g) | x plugin's | Ek/(M g D) at the end | rotational share | |w| [rad/s] (vertical share) |"
-	        " centre at the end [mm] |" % options.rest,
+	        "| particle | run | time to rest (Ek/(M g D) < %g) | x %s | Ek/(M g D) at the end | rotational share | |w| [rad/s] (vertical share) |"
+	        " centre at the end [mm] |" % (options.rest, referenceName),
 	        "|---|---|---|---|---|---|---|---|",
 	]
 	for shape, entry in drop.items():
-		reference = entry['runs'].get('plugin', {}).get('restTime')
+		reference = entry['runs'].get(referenceName, {}).get('restTime')
 		for name, run in entry['runs'].items():
 			if 'error' in run:
 				lines.append("| %s | %s | failed | | | | | |" % (shape, name))
 				continue
 			rest = '%.3f s' % run['restTime'] if run['restTime'] is not None else 'not by %.2f s' % run['finalTime']
-			ratio = '%.2f' % (run['restTime'] / reference) if run['restTime'] is not None and reference else ''
+			ratio = ''
+			if reference:
+				ratio = '%.2f' % (run['restTime'] / reference) if run['restTime'] is not None else '> %.1f' % (run['finalTime'] / reference)
 			lines.append(
 			        "| %s | %s | %s | %s | %.2e | %.2f | %.3g (%.2f) | %.2f |" % (
 			                shape, name, rest, ratio, run['finalRatio'], run['finalRotationalShare'],
