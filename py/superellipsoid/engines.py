@@ -4,7 +4,7 @@ import math
 from yade import O
 from yade.minieigenHP import Vector3
 from yade.wrapper import (
-        Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ContactBookkeeper, ForceResetter,
+        Bo1_Box_Aabb, Bo1_Facet_Aabb, Bo1_Sphere_Aabb, Bo1_Superellipsoid_Aabb, Bo1_Wall_Aabb, ContactBookkeeper, ContactRecorder, ForceResetter,
         Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_SuperellipsoidGeom,
         Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
         Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom, InteractionLoop,
@@ -32,7 +32,7 @@ def engines(
 	:param float damping: NewtonIntegrator's numerical (non-viscous) damping [-], 0 for physical runs.
 	:param float restitution: coefficient of restitution e of every contact [-], in (0, 1] (the Ip2 refuses other
 	    values with ValueError); sets the viscous damping of every contact, between the bodies as a whole (a clump's
-	    mass for its members, several member contacts with the same body sharing one dashpot, see ContactBookkeeper).
+	    mass for its members, several member contacts with the same body sharing one dashpot, see ContactRecorder).
 	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none, as YADE's and LIGGGHTS'
 	    defaults; :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.rollingFriction`). Without it a rounded (blocky)
 	    particle can roll and rock on its rounded edges and corners for ever, as a sphere rolls, since a rolling point
@@ -63,7 +63,10 @@ def engines(
 	    (YADE's NewtonIntegrator with a symplectic rotation of aspherical bodies and their right kinetic energy in
 	    ``O.energy``, which every contact feeds when ``O.trackEnergy`` is set); the collider
 	    is labelled ``collider`` (as in YADE's default engines, and as yade.mpy expects: see :func:`prepareForMpy`), the
-	    loop ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``.
+	    loop ``superellipsoidLoop`` and its first functor (super-ellipsoid pairs) ``superellipsoidIg2``. The loop's
+	    callback :yref:`ContactRecorder` tells each contact what it needs from the others (clump members' contacts
+	    that share a dashpot, facet contacts handed over); ContactBookkeeper reports the functors' errors and keeps the
+	    loop balanced across threads. A hand-made engine list needs both for the same physics.
 
 	Every contact, super-ellipsoids and spheres (free or clump members) alike, is a SuperellipsoidGeom handled by one Ip2
 	and one law, so that the super-ellipsoid and multi-sphere models get exactly the same contact physics.
@@ -112,6 +115,7 @@ def engines(
 	                        Ig2_Facet_Sphere_SuperellipsoidGeom(**radiiSettings),
 	                        Ig2_Box_Sphere_SuperellipsoidGeom(**radiiSettings),
 	                ], [physics], [Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin()],
+	                callbacks=[ContactRecorder()],
 	                label='superellipsoidLoop'
 	        ),
 	        ContactBookkeeper(),

@@ -12,7 +12,7 @@
 namespace yade {
 
 YADE_PLUGIN((
-        SuperellipsoidPhys)(SuperellipsoidSpringPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactBookkeeper)(SuperellipsoidIntegrator));
+        SuperellipsoidPhys)(SuperellipsoidSpringPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactRecorder)(ContactBookkeeper)(SuperellipsoidIntegrator));
 
 namespace {
 	void requireLinearStiffness(bool linear, Real normalStiffness)
@@ -103,7 +103,7 @@ namespace {
 		}
 	}
 
-	// Whether ContactBookkeeper records the contact of these bodies (a clump member's or a facet's, body 1). Asked of
+	// Whether ContactRecorder records the contact of these bodies (a clump member's or a facet's, body 1). Asked of
 	// every contact of a bed without clumps or facets: the class index costs a virtual call, a dynamic_cast across
 	// YADE's libraries compares type names.
 	bool isRecordedByBookkeeper(const Body& b1, const Body& b2)
@@ -441,17 +441,26 @@ namespace {
 	}
 }
 
-void ContactBookkeeper::action()
+IntrCallback::FuncPtr ContactRecorder::stepInit()
 {
-	functorErrors::rethrowRecorded(); // what the interaction loop's functors met
-	auto       record = boost::make_shared<PreviousContacts>(scene->iter + 1);
-	const auto laws   = superellipsoidLaws(*scene);
-	bool       needed = false;
+	const auto laws = superellipsoidLaws(*scene);
+	// the previous loop's laws say whether it met a recorded contact; without a record of the previous step in this
+	// process (the first step, after O.load) the pass is made anyway
+	bool needed = lastIter != scene->iter - 1;
 	for (auto* law : laws)
 		needed = law->metRecordedContact.exchange(false) || needed;
+	auto record = boost::make_shared<PreviousContacts>(scene->iter);
 	if (needed) recordContacts(*record);
 	for (auto* law : laws)
 		law->previousContacts = record;
+	lastIter = scene->iter;
+	return nullptr; // nothing to do per interaction
+}
+
+void ContactBookkeeper::action()
+{
+	functorErrors::rethrowRecorded(); // what the interaction loop's functors met
+	const auto laws       = superellipsoidLaws(*scene);
 	const bool overloaded = firstPieceOverloaded(laws, balanceTolerance); // every step: it clears the counts
 	// The order drifts over hundreds of steps, and a rearrangement touches every interaction: at most every 50 steps.
 	const bool due = lastRebalanceIter < 0 || scene->iter < lastRebalanceIter /* time reset */ || scene->iter - lastRebalanceIter >= 50;
@@ -478,7 +487,7 @@ void ContactBookkeeper::interleaveInteractions()
 	}
 }
 
-void ContactBookkeeper::recordContacts(PreviousContacts& record) const
+void ContactRecorder::recordContacts(PreviousContacts& record) const
 {
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;

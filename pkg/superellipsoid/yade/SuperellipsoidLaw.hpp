@@ -3,6 +3,7 @@
 // force included). The force computation is math/ContactLaw; this is the YADE adapter.
 #pragma once
 #include "SuperellipsoidContact.hpp"
+#include <core/Callbacks.hpp>
 #include <core/GlobalEngine.hpp>
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/FrictPhys.hpp>
@@ -128,7 +129,7 @@ public:
 	void addFacetContact(Body::id_t particle, const FacetContact& contact) { facetContacts[particle].push_back(contact); }
 	// The particle's previous contact with another facet in the plane of `normal`, or null.
 	const FacetContact* coplanarFacetContact(Body::id_t particle, Body::id_t facet, const Vector3r& normal) const;
-	const long          iter; // the step whose interaction loop uses this record (made after the previous step's loop)
+	const long          iter; // the step whose interaction loop uses this record (made before that loop)
 
 private:
 	static uint64_t                    key(Body::id_t a, Body::id_t b) { return uint64_t(uint32_t(std::min(a, b))) << 32 | uint32_t(std::max(a, b)); }
@@ -177,9 +178,9 @@ class Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin : public LawFuncto
 public:
 	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
 	bool applyForces(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction);
-	// Published by ContactBookkeeper after each interaction loop, for the next; read-only during the loop.
+	// Published by ContactRecorder before each interaction loop, for it; read-only during the loop.
 	shared_ptr<const PreviousContacts> previousContacts;
-	// Whether this loop met a contact that ContactBookkeeper records (a clump member's or a facet's); it reads and clears
+	// Whether this loop met a contact that ContactRecorder records (a clump member's or a facet's); it reads and clears
 	// it, and skips its pass over the interactions when no law met one.
 	std::atomic<bool>    metRecordedContact { false };
 	LoopBalanceCounters  balance;
@@ -191,7 +192,7 @@ public:
 		"linear spring-dashpot per :yref:`SuperellipsoidPhys.linear`, viscous damping c = 2 beta sqrt(m* k) in both directions, "
 		"Coulomb friction, optional rolling and twisting resistance. R* is :yref:`SuperellipsoidGeom.hertzRadius`, a b = :yref:`SuperellipsoidGeom.contactRadius` delta. The mass m* is the reduced mass "
 		"of the two bodies, a clump member's being its clump's; when several contacts join the same two bodies (members of a clump, "
-		"see :yref:`ContactBookkeeper`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
+		"see :yref:`ContactRecorder`) their dashpots act in parallel and each takes the share k_n / sum(k_n) of m*, so that the "
 		"group has the requested restitution. A new contact of a particle with a facet takes over the shear history of its "
 		"contact with a coplanar neighbour facet at the previous step (a flat contact crossing a shared edge). The total force acts at "
 		":yref:`SuperellipsoidGeom.contactPoint`: each body receives branch x force as torque, the normal force included. "
@@ -208,30 +209,47 @@ REGISTER_SERIALIZABLE(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin);
 
 // Contacts of clump members act in parallel when several of them join the same two bodies (a clump lying flat on a wall
 // touches it with several members): their dashpots must together give the requested damping ratio, not each. A flat
-// contact passing from a facet to its coplanar neighbour is one contact: it keeps its shear history.
+// contact passing from a facet to its coplanar neighbour is one contact: it keeps its shear history. Made before each
+// loop from the contacts as they are, so that a loaded scene continues as the uninterrupted run.
+class ContactRecorder : public IntrCallback {
+public:
+	FuncPtr stepInit() override;
+
+private:
+	void recordContacts(PreviousContacts& record) const; // the pass over the interactions
+	long lastIter { -1 };                                // the step of the last record (-1: none in this process)
+	                                                     // clang-format off
+	YADE_CLASS_BASE_DOC(ContactRecorder, IntrCallback,
+		"A callback of the :yref:`InteractionLoop` (``superellipsoid.engines()`` puts it in the loop's "
+		":yref:`callbacks<InteractionLoop.callbacks>`) that records, before the loop, what "
+		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin` needs from the other contacts: "
+		"(1) the normal stiffnesses of the contacts that involve clump members summed per pair of bodies (a clump counted as "
+		"one body), from which each such contact's dashpot takes its share of the mass, so that the group has the requested "
+		"restitution (a new contact joins its group at the next step); (2) each particle's contacts with facets, so that a new "
+		"facet contact in the plane of the previous one (a flat contact crossing the edge shared by two coplanar facets) keeps "
+		"its springs. Serial and in the interactions' order, so the result does not depend on the number of threads. The "
+		"record is made from the contacts as they were left by the previous step, which a saved scene holds: after ``O.load`` "
+		"the run continues as it would have. When the previous loop met no contact of a clump member or a facet, the pass "
+		"over the interactions is skipped. A hand-made engine list without it damps every contact on its own and hands no "
+		"facet history over.");
+	                                                     // clang-format on
+};
+REGISTER_SERIALIZABLE(ContactRecorder);
+
+// Reports the functors' errors met inside the interaction loop and keeps the loop balanced across threads.
 class ContactBookkeeper : public GlobalEngine {
 public:
 	void action() override;
 
 private:
-	void recordContacts(PreviousContacts& record) const; // the pass over the interactions
 	void interleaveInteractions();
 	long lastRebalanceIter { -1 };
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(ContactBookkeeper, GlobalEngine,
-		"Records, after the :yref:`InteractionLoop`, what the next step's "
-		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin` needs from the other contacts, and hands it over: "
-		"(1) the normal stiffnesses of the contacts that involve clump members summed per pair of bodies (a clump counted as "
-		"one body), from which each such contact's dashpot takes its share of the mass, so that the group has the requested "
-		"restitution (a new contact joins its group at once); (2) each particle's contacts with facets, so that a new facet "
-		"contact in the plane of the previous one (a flat contact crossing the edge shared by two coplanar facets) keeps its "
-		"shear force and rolling moment. ``superellipsoid.engines()`` places it after the interaction loop. Serial and in "
-		"the interactions' order, so the result does not depend on the number of threads; when the laws met no contact of a "
-		"clump member or a facet in the loop, the record is empty and the pass over the interactions is skipped. The record is not saved: in the "
-		"first step after ``O.load`` (or after adding the engine) clump-member contacts are damped as single contacts and "
-		"no facet history is handed over. It also reports, as a RuntimeError from ``O.step()``/``O.run()``, the first error "
-		"that the plugin's functors met inside the interaction loop (where an exception would abort the process). "
-		"With more than one thread it also keeps the interaction loop balanced (see balanceTolerance).",
+		"Runs after the :yref:`InteractionLoop` (``superellipsoid.engines()`` places it there): it reports, as a RuntimeError "
+		"from ``O.step()``/``O.run()``, the first error that the plugin's functors met inside the interaction loop (where an "
+		"exception would abort the process), and with more than one thread it keeps the interaction loop balanced (see "
+		"balanceTolerance). What the contacts need from each other is recorded by :yref:`ContactRecorder`.",
 		((Real, balanceTolerance, 0.02, Attr::noSave, "With N > 1 threads, YADE's interaction loop (a guided OpenMP schedule) gives its first 1/N of the "
 		"interactions to one thread in one piece; the container keeps old interactions, mostly contacts, at its front and appends new, "
 		"mostly potential ones at its end, so that piece can hold far more than 1/N of the contacts while the other threads wait. When "
