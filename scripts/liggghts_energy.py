@@ -36,8 +36,11 @@ x and then 20 deg about y, released at rest with its lowest point ``--gap`` (2 m
 for ``--drop-time`` (3 s) simulated. Ek/(M g D) (Ek translational + rotational, D the volume-equivalent diameter) is
 sampled every ``--sample-time`` (1e-4 s); the time to rest is the first sample time after which it stays below
 ``--rest`` (1e-8), none when the last sample is above it. Runs: the plugin without rolling resistance and with
-``engines(rollingFriction=--rolling-friction)`` (0.05), LIGGGHTS with its volume-equivalent and curvature radii and
-with its ``rolling_friction epsd2`` of the same coefficient (volume-equivalent radii; ``--no-peer-rolling`` drops it).
+``engines(rollingFriction=...)`` for each of ``--rolling-friction`` (0.05 and 0.1), and where engines() has a twisting
+resistance (on by default) all of these again without it (the physics of LIGGGHTS's Hertz-Mindlin); LIGGGHTS with its
+volume-equivalent and curvature radii and with its ``rolling_friction epsd2`` of the same coefficients
+(volume-equivalent radii; ``--no-peer-rolling`` drops these). The table gives the times to rest also as multiples of
+the plugin's soonest (a lower bound, >, for the runs still moving at the end).
 
 Output: markdown tables on stdout, ``<out>/liggghts-energy-<date>.json`` (figures, machine, command; rewritten after
 every kind and shape) and the LIGGGHTS decks in ``<out>/liggghts/<run>/`` (``in.gas``, ``in.drop``).
@@ -99,7 +102,7 @@ def parse():
 	drop.add_argument('--sample-time', type=float, default=1e-4, help="time between samples of Ek/(M g D) [s]; default %(default)s")
 	drop.add_argument('--rest', type=float, default=1e-8, help="Ek/(M g D) below which the particle is at rest; default %(default)s")
 	drop.add_argument('--gap', type=float, default=0.002, help="height of the lowest point above the floor at release [m]; default %(default)s")
-	drop.add_argument('--rolling-friction', type=float, default=0.05, help="rolling resistance of the second runs; default %(default)s")
+	drop.add_argument('--rolling-friction', default='0.05,0.1', help="rolling resistance coefficients of the runs with it; default %(default)s")
 	drop.add_argument('--no-peer-rolling', action='store_true', help="no LIGGGHTS run with rolling resistance")
 	options = parser.parse_args(sys.argv[1:])
 
@@ -133,8 +136,12 @@ def parse():
 			parser.error("--%s must be finite and > 0, got %r" % (name.replace('_', '-'), value))
 	if not 0 < options.fraction < 0.3:
 		parser.error("--fraction must be in (0, 0.3) for a gas, got %r" % options.fraction)
-	if not (math.isfinite(options.rolling_friction) and options.rolling_friction >= 0):
-		parser.error("--rolling-friction must be finite and >= 0")
+	try:
+		options.rollingList = [float(x) for x in options.rolling_friction.split(',') if x]
+	except ValueError:
+		parser.error("--rolling-friction takes numbers, got %r" % options.rolling_friction)
+	if not all(math.isfinite(r) and r > 0 for r in options.rollingList):
+		parser.error("--rolling-friction takes finite coefficients > 0, got %r" % options.rolling_friction)
 	if not (math.isfinite(options.curvature_limit) and options.curvature_limit > 0):
 		parser.error("--curvature-limit must be finite and > 0")
 	if options.liggghts:
@@ -672,22 +679,12 @@ def dropTest(options, result, save):
 	result['drop'] = {}
 	twisting = 'twistingResistance' in inspect.signature(engines).parameters
 	result['pluginTwistingResistance'] = twisting
-	plugins = [('plugin', {}), ('plugin, rolling %g' % options.rolling_friction, {'rollingFriction': options.rolling_friction})]
+	plugins = [('plugin', {})] + [('plugin, rolling %g' % r, {'rollingFriction': r}) for r in options.rollingList]
 	if twisting:  # its default on: also without it, the physics of LIGGGHTS's Hertz-Mindlin
-		plugins += [
-		        ('plugin, no twisting', {
-		                'twistingResistance': False
-		        }),
-		        (
-		                'plugin, rolling %g, no twisting' % options.rolling_friction, {
-		                        'rollingFriction': options.rolling_friction,
-		                        'twistingResistance': False
-		                }
-		        ),
-		]
+		plugins += [(name + ', no twisting', dict(settings, twistingResistance=False)) for name, settings in list(plugins)]
 	peers = [(radii, None) for radii in options.peers]
 	if not options.no_peer_rolling:
-		peers.append(('volume', options.rolling_friction))
+		peers += [('volume', r) for r in options.rollingList]
 	for shape in options.shapeList:
 		entry = {'halfLengths': SHAPES[shape], 'shapeIndices': (DROP_INDEX, DROP_INDEX), 'runs': {}}
 		result['drop'][shape] = entry
@@ -700,7 +697,7 @@ def dropTest(options, result, save):
 		sample = max(1, int(round(options.sample_time / dt)))
 		steps = int(math.ceil(options.drop_time / dt / sample)) * sample
 		for radii, rolling in peers:
-			tag = radii + ('-epsd2' if rolling is not None else '')
+			tag = radii + ('-epsd2-%g' % rolling if rolling is not None else '')
 			folder = os.path.join(options.out, 'liggghts', 'drop-%s-%s' % (shape, tag))
 			writeDeck(folder, 'in.drop', dropDeck(shape, dt, steps, sample, radii, rolling, options))
 			if not options.executable:
@@ -758,16 +755,16 @@ def gasTable(gas):
 
 
 def dropTable(drop, options):
-	"""The drop's table; times to rest also as multiples of the plugin's with rolling resistance (its first run that can
-	come to rest), a lower bound (>) for the runs still moving at the end."""
-	referenceName = 'plugin, rolling %g' % options.rolling_friction
+	"""The drop's table; times to rest also as multiples of the plugin's soonest, a lower bound (>) for the runs still
+	moving at the end."""
 	lines = [
-	        "| particle | run | time to rest (Ek/(M g D) < %g) | x %s | Ek/(M g D) at the end | rotational share | |w| [rad/s] (vertical share) |"
-	        " centre at the end [mm] |" % (options.rest, referenceName),
+	        "| particle | run | time to rest (Ek/(M g D) < %g) | x the plugin's soonest | Ek/(M g D) at the end | rotational share |"
+	        " |w| [rad/s] (vertical share) | centre at the end [mm] |" % options.rest,
 	        "|---|---|---|---|---|---|---|---|",
 	]
 	for shape, entry in drop.items():
-		reference = entry['runs'].get(referenceName, {}).get('restTime')
+		rests = [r['restTime'] for n, r in entry['runs'].items() if n.startswith('plugin') and r.get('restTime')]
+		reference = min(rests) if rests else None
 		for name, run in entry['runs'].items():
 			if 'error' in run:
 				lines.append("| %s | %s | failed | | | | | |" % (shape, name))
