@@ -8,11 +8,11 @@ and ``fix insert/stream``), for super-ellipsoids (model 'se') and their multi-sp
 	O.materials.append(FrictMat(density=2500, young=1e7, frictionAngle=0.5))
 	O.bodies.append([utils.wall(0, axis=2, sense=1)] + [utils.wall(x, axis=a, sense=s) for a in (0, 1) for x, s in ((0, 1), (0.1, -1))])
 	mix = [(3, (0.004, 0.002, 0.002), (2, 2)), (1, (0.003, 0.003, 0.003), (4, 4))]  # 3 ellipsoids : 1 rounded cube
-	ids = pack.cloud((0, 0, 0), (0.1, 0.1, 0.05), 2000, mix, seed=7)  # a box filled with 2000 of them
-	feed = pack.factory((0, 0, 0.15), (0.1, 0.1, 0.2), mix, rate=5000, total=500, velocity=(0, 0, -1), label='feed')
-	O.engines = engines(gravity=(0, 0, -9.81)) + [feed]  # 500 more poured on top at 5000 per second
+	ids = pack.cloud((0, 0, 0), (0.1, 0.1, 0.05), 1000, mix, seed=7)  # a box filled with 1000 of them
+	feed = pack.factory((0, 0, 0.15), (0.1, 0.1, 0.2), mix, rate=5000, total=300, velocity=(0, 0, -1), label='feed')
+	O.engines = engines(gravity=(0, 0, -9.81)) + [feed]  # 300 more poured on top at 5000 per second
 	O.dt = criticalTimeStep()
-	O.run(20000, True); print(pack.Factory('feed').inserted, 'inserted,', pack.Factory('feed').failed, 'put off')
+	O.run(12000, True); print(pack.Factory('feed').inserted, 'inserted,', pack.Factory('feed').failed, 'put off')
 
 Placement (:func:`cloud`, and each burst of :func:`factory`) is random sequential addition: each particle gets a
 random entry of the distribution (the weights count particles), a uniformly random orientation (uniform on SO(3): a
@@ -36,7 +36,8 @@ depths along the centre lines) up to PUSHES times before the next random centre:
 ellipsoids of aspect 2 jams near a solid fraction of 0.29 in a box of 15 particle lengths, the pushes take it to about
 0.38 (denser beds come from settling or compressing a cloud). The orientations and the shape counts are those drawn,
 whatever the pushes do; the centres are no longer exactly uniform. Walls, facets, boxes and bodies of other shapes are
-ignored: the box must lie inside the container.
+ignored: the box must lie inside the container. Periodic images are not considered: in a periodic cell, keep the box
+one particle size away from the cell's faces.
 
 Cost: 10 000 ellipsoids of aspect 2 at a solid fraction of 0.1 or 0.3 take a few seconds, about half of it (at 0.3;
 more at 0.1) in creating the bodies, i.e. in the construction of their Superellipsoid shapes; the same as 5-sphere
