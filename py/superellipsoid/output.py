@@ -1,5 +1,5 @@
 """What a scenario run writes: result.json (strict JSON), CSV time series written as the run goes, PNG plots, VTK
-snapshots of closed particle surfaces, progress lines."""
+snapshots of closed particle surfaces and the contact network (superellipsoid.export), progress lines."""
 import argparse
 import json
 import math
@@ -10,9 +10,8 @@ import time
 import numpy as np
 
 from yade import O
-from yade.minieigenHP import Vector3
-from yade.wrapper import Superellipsoid
 
+from .export import VtkSeries
 from .measures import kineticEnergy
 
 
@@ -22,12 +21,12 @@ class ResultWriter:
 	* :meth:`series` appends a row to ``<name>.csv`` (header from the first row's keys) and flushes it, so a killed
 	  run keeps its time series;
 	* :meth:`progress` prints step, simulated time, kinetic energy, elapsed wall time and the ETA;
-	* :meth:`snapshot` writes ``vtk/contacts_<step>.vtk`` (the contact network, see :meth:`snapshot`), the series
-	  ``particles.pvd`` and ``contacts.pvd``, and ``vtk/particles_<step>.vtk`` (legacy VTK polydata: closed super-ellipsoid surface meshes,
-	  clump members as sphere meshes, no repeated vertex, every edge shared by two triangles; cell data ``particle`` =
-	  particle id and the vectors halfLengths, shapeIndices, velocity, angularVelocity, axis = local x in global
-	  coordinates); :meth:`maybeSnapshot` does so when
-	  ``vtkEvery`` steps have passed since the last one (checked whenever it is called);
+	* :meth:`snapshot` writes a VTK snapshot of the particles with :class:`superellipsoid.export.VtkSeries` (the code of
+	  ``export.vtk`` and ``export.VtkRecorder``): ``vtk/particles_<step>.vtu`` (closed surface meshes, clump members as
+	  spheres, with the cell data ``particle``, ``kind``, ``color``, ``halfLengths``, ``shapeIndices``, ``velocity``,
+	  ``angularVelocity``, ``axis``) and ``vtk/contacts_<step>.vtp`` (the contact network), binary compressed VTK XML,
+	  listed by the series ``particles.pvd`` and ``contacts.pvd`` (see :mod:`superellipsoid.export`); :meth:`maybeSnapshot`
+	  does so when ``vtkEvery`` steps have passed since the last one (checked whenever it is called);
 	* :meth:`finish` saves the final scene as ``scene.yade.gz`` (open it with ``yade``, or draw it with
 	  ``scripts/render.py``) and writes ``result.json`` (``scenario``: the script's name, inputs, measured quantities, ``particles``, ``steps``, ``wallTime`` [s],
 	  ``timePerStep`` [s]) as strict JSON: a quantity without a value (an :class:`Undefined`, or NaN) is null and
@@ -40,19 +39,19 @@ class ResultWriter:
 		:param inputs: the options (an argparse Namespace or a dict), stored under ``inputs`` in result.json.
 		:param int vtkEvery: steps between VTK snapshots (0: none).
 		:param int meshSubdivisions: mesh cells along a particle's shortest half-length (:meth:`Superellipsoid.surfaceMesh`;
-		  12 keeps the enclosed volume within 1 % of the exact one).
+		  12 keeps the enclosed volume within 1 % of the exact one; ``export.DEFAULT_SUBDIVISIONS``, lighter, does not).
+		  Points are written in double precision.
 		"""
 		self.out = out
 		os.makedirs(out, exist_ok=True)
 		self.inputs = {k: _jsonValue(v) for k, v in (vars(inputs) if isinstance(inputs, argparse.Namespace) else dict(inputs)).items()}
 		self.vtkEvery = int(vtkEvery)
 		self.meshSubdivisions = meshSubdivisions
-		self.meshCache = {}
 		self.start = time.time()
 		self.startStep = O.iter
 		self.lastSnapshot = None
 		self.files = {}
-		self.vtkSeries = []  # (time [s], particles file, contacts file) of the VTK snapshots
+		self.vtk = None  # the VtkSeries, made at the first snapshot
 
 	def series(self, name, **values):
 		"""Append one row of `values` (numbers) to ``<out>/<name>.csv``; the first call fixes the columns."""
@@ -77,24 +76,13 @@ class ResultWriter:
 			self.snapshot(ids)
 
 	def snapshot(self, ids):
-		"""Write ``<out>/vtk/particles_<step>.vtk`` (the surface meshes of the particles `ids`) and
-		``<out>/vtk/contacts_<step>.vtk`` (their contact network), and add both to the series ``<out>/particles.pvd``
+		"""Write ``<out>/vtk/particles_<step>.vtu`` (the surface meshes of the particles `ids`) and
+		``<out>/vtk/contacts_<step>.vtp`` (their contact network), and add both to the series ``<out>/particles.pvd``
 		and ``<out>/contacts.pvd`` (ParaView opens a series as an animation over the simulation time); return the
 		particles file's path."""
-		folder = os.path.join(self.out, 'vtk')
-		os.makedirs(folder, exist_ok=True)
-		path = os.path.join(folder, 'particles_%08d.vtk' % O.iter)
-		meshes = [
-		        (i, _particleFields(O.bodies[i]), points, polygons)
-		        for i in ids
-		        for points, polygons in _surfaceMeshes(O.bodies[i], self.meshSubdivisions, self.meshCache)
-		]
-		_writeVtk(path, meshes)
-		contacts = os.path.join(folder, 'contacts_%08d.vtk' % O.iter)
-		_writeContactsVtk(contacts, ids)
-		self.vtkSeries.append((O.time, path, contacts))
-		for name, column in (('particles.pvd', 1), ('contacts.pvd', 2)):
-			_writePvd(os.path.join(self.out, name), [(t, files[column - 1]) for t, *files in self.vtkSeries])
+		if self.vtk is None:
+			self.vtk = VtkSeries(self.out, subdivisions=self.meshSubdivisions, doublePoints=True)
+		path = self.vtk.write(ids)['particles']
 		self.lastSnapshot = O.iter
 		return path
 
@@ -184,123 +172,6 @@ def _jsonValue(value):
 		return float(value)
 	except TypeError:
 		return [_jsonValue(v) for v in value]
-
-
-def _surfaceMeshes(body, subdivisions, cache):
-	"""Closed surface meshes of a particle, global: (points, triangles) per super-ellipsoid or clump member, from
-	:meth:`Superellipsoid.surfaceMesh` (every edge shared by two triangles, no repeated vertex); clump members use the
-	mesh of a unit sphere. `cache` keeps the local meshes by shape, so a monodisperse bed builds one."""
-	if isinstance(body.shape, Superellipsoid):
-		points, triangles = _localMesh(cache, tuple(body.shape.halfLengths) + tuple(body.shape.shapeIndices), subdivisions)
-		rotation = np.array(body.state.ori.toRotationMatrix())
-		return [(np.array(body.state.pos) + points @ rotation.T, triangles)]
-	sphere, triangles = _localMesh(cache, (1.0, 1.0, 1.0, 2.0, 2.0), subdivisions)
-	members = [O.bodies[m] for m in body.shape.members] if body.isClump else [body]
-	return [(np.array(m.state.pos) + m.shape.radius * sphere, triangles) for m in members]
-
-
-def _localMesh(cache, shapeKey, subdivisions):
-	"""(vertices as an n x 3 array, triangles) of the super-ellipsoid (a, b, c, s1, s2) = shapeKey, local frame."""
-	if shapeKey not in cache:
-		vertices, triangles = Superellipsoid(halfLengths=shapeKey[:3], shapeIndices=shapeKey[3:]).surfaceMesh(subdivisions)
-		cache[shapeKey] = (np.array([list(v) for v in vertices]), triangles)
-	return cache[shapeKey]
-
-
-def _particleFields(body):
-	"""Per-particle cell fields of the VTK snapshot: name -> (kind, values)."""
-	state = body.state
-	shape = body.shape if isinstance(body.shape, Superellipsoid) else None
-	colour = body.shape.color if not body.isClump else O.bodies[next(iter(body.shape.members.keys()))].shape.color
-	return {
-	        'color': ('VECTORS', list(colour)),
-	        'halfLengths': ('VECTORS', list(shape.halfLengths) if shape else [0.0, 0.0, 0.0]),
-	        'shapeIndices': ('VECTORS', list(shape.shapeIndices) + [0.0] if shape else [0.0, 0.0, 0.0]),
-	        'velocity': ('VECTORS', list(state.vel)),
-	        'angularVelocity': ('VECTORS', list(state.angVel)),
-	        'axis': ('VECTORS', list(state.ori * Vector3(1, 0, 0))),
-	}
-
-
-def _writeVtk(path, meshes):
-	"""Legacy ASCII VTK polydata of closed particle meshes [(particle id, fields, points, polygons)], cell data: the
-	particle id (the active scalars) and its fields as a FIELD block of 3-component arrays, which every legacy reader
-	loads (VTK's reader keeps only the first VECTORS section; shapeIndices padded with 0, zero halfLengths for clumps
-	and spheres)."""
-	counts = [len(points) for _, _, points, _ in meshes]
-	offsets = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int) if meshes else []
-	cells = sum(len(polygons) for _, _, _, polygons in meshes)
-	with open(path, 'w') as handle:
-		handle.write("# vtk DataFile Version 3.0\nparticles at step %d, t = %.9g s\nASCII\nDATASET POLYDATA\n" % (O.iter, O.time))
-		handle.write("POINTS %d double\n" % sum(counts))
-		for _, _, points, _ in meshes:
-			np.savetxt(handle, points, fmt='%.9g')
-		handle.write("POLYGONS %d %d\n" % (cells, sum(len(p) + 1 for _, _, _, polygons in meshes for p in polygons)))
-		for offset, (_, _, _, polygons) in zip(offsets, meshes):
-			handle.write(''.join("%d %s\n" % (len(p), ' '.join(str(offset + v) for v in p)) for p in polygons))
-		handle.write("CELL_DATA %d\nSCALARS particle int 1\nLOOKUP_TABLE default\n" % cells)
-		handle.write(''.join(("%d\n" % i) * len(polygons) for i, _, _, polygons in meshes))
-		names = list(meshes[0][1]) if meshes else []
-		handle.write("FIELD vectors %d\n" % len(names))
-		for name in names:
-			handle.write("%s 3 %d double\n" % (name, cells))
-			handle.write(''.join(("%.9g %.9g %.9g\n" % tuple(fields[name][1])) * len(polygons) for _, fields, _, polygons in meshes))
-
-
-def _particleOf(body):
-	"""The particle a body belongs to: a clump member's clump, else the body itself."""
-	return O.bodies[body.clumpId] if body.isClumpMember else body
-
-
-def _contactRecords(ids):
-	"""(end point 1, end point 2, particle 1, particle 2, contact point, normal, normal force, shear force) of the
-	contacts with a non-zero normal force that involve the particles `ids` (clump members as their clump): the
-	ends are the two particles' centres, or the contact point for a boundary (wall, facet, box) as body 1."""
-	wanted = set(ids)
-	records = []
-	for interaction in O.interactions:
-		if not interaction.isReal or not hasattr(interaction.phys, 'normalForce') or interaction.phys.normalForce.norm() == 0:
-			continue
-		first, second = _particleOf(O.bodies[interaction.id1]), _particleOf(O.bodies[interaction.id2])
-		if first.id not in wanted and second.id not in wanted:
-			continue
-		point = interaction.geom.contactPoint
-		start = first.state.pos if first.id in wanted else point
-		records.append(
-		        (
-		                start, second.state.pos, first.id, second.id, point, interaction.geom.normal, interaction.phys.normalForce,
-		                interaction.phys.shearForce
-		        )
-		)
-	return records
-
-
-def _writeContactsVtk(path, ids):
-	"""Legacy ASCII VTK polydata of the contact network: one line per contact between its two end points
-	(_contactRecords), cell data: the two particle ids, |normal force| [N], and the vectors contactPoint [m], normal,
-	normalForce and shearForce [N] (forces on particle 2)."""
-	records = _contactRecords(ids)
-	with open(path, 'w') as handle:
-		handle.write("# vtk DataFile Version 3.0\ncontacts at step %d, t = %.9g s\nASCII\nDATASET POLYDATA\n" % (O.iter, O.time))
-		handle.write("POINTS %d double\n" % (2 * len(records)))
-		handle.write(''.join("%.9g %.9g %.9g\n%.9g %.9g %.9g\n" % (tuple(r[0]) + tuple(r[1])) for r in records))
-		handle.write("LINES %d %d\n" % (len(records), 3 * len(records)))
-		handle.write(''.join("2 %d %d\n" % (2 * k, 2 * k + 1) for k in range(len(records))))
-		handle.write("CELL_DATA %d\n" % len(records))
-		handle.write("SCALARS normalForceMagnitude double 1\nLOOKUP_TABLE default\n" + ''.join("%.9g\n" % r[6].norm() for r in records))
-		handle.write("FIELD contact 6\n")
-		for name, column in (('particle1', 2), ('particle2', 3)):
-			handle.write("%s 1 %d int\n" % (name, len(records)) + ''.join("%d\n" % r[column] for r in records))
-		for name, column in (('contactPoint', 4), ('normal', 5), ('normalForce', 6), ('shearForce', 7)):
-			handle.write("%s 3 %d double\n" % (name, len(records)) + ''.join("%.9g %.9g %.9g\n" % tuple(r[column]) for r in records))
-
-
-def _writePvd(path, series):
-	"""A ParaView collection (.pvd) of the files [(time [s], path)], paths relative to the collection's folder."""
-	folder = os.path.dirname(os.path.abspath(path))
-	entries = ''.join('  <DataSet timestep="%.9g" group="" part="0" file="%s"/>\n' % (t, os.path.relpath(os.path.abspath(f), folder)) for t, f in series)
-	with open(path, 'w') as handle:
-		handle.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n%s</Collection>\n</VTKFile>\n' % entries)
 
 
 def _isEnergy(column):

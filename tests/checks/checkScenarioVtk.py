@@ -1,16 +1,16 @@
 # -*- coding: utf-8
-# The VTK snapshots of superellipsoid.scenario.ResultWriter are closed surfaces ParaView can trust: for a rotated
+# The VTK snapshots of superellipsoid.scenario.ResultWriter (superellipsoid.export's code: binary, zlib-compressed VTK
+# XML) are closed surfaces ParaView can trust, read back with VTK's own XML readers (python3-vtk9): for a rotated
 # ellipsoid, a blocky super-ellipsoid (s1 = 4, s2 = 3) and a 5-sphere clump, every edge of each particle mesh is
-# shared by exactly two polygons (no open edge, no seam duplicate, no repeated point), the polygons face outwards
-# (positive enclosed volume), and the enclosed volume (divergence theorem) is within 1 % of the exact one at the
-# default resolution (12 subdivisions of Superellipsoid.surfaceMesh; measured -0.42 % for the ellipsoid, -0.52 % for
-# the blocky shape, -0.75 % for the member spheres; the first meshes had 2 x 16 duplicated pole points and open seams);
-# the cell fields
-# (particle, color, halfLengths, shapeIndices, velocity, angularVelocity, axis) carry each particle's values.
-# Read back with VTK's own reader (python3-vtk9): the same cells and arrays; vtkFeatureEdges finds no boundary edge and
-# vtkMassProperties the same volumes. The contact network of a resting pile (wall, two super-ellipsoids, a clump):
-# one line per contact with a non-zero normal force, its normalForce equal to the interaction's; particles.pvd and
-# contacts.pvd list every snapshot at its simulation time, and each listed file exists.
+# shared by exactly two cells (the quads split into Superellipsoid.surfaceMesh's triangles: by exactly two triangles;
+# no open edge, no seam duplicate, no repeated point), the cells face outwards (positive enclosed volume), and the
+# enclosed volume (divergence theorem) is within 1 % of the exact one at the scenarios' resolution (12 subdivisions of
+# Superellipsoid.surfaceMesh; measured -0.42 % for the ellipsoid, -0.52 % for the blocky shape, -0.75 % for the member
+# spheres; the first meshes had 2 x 16 duplicated pole points and open seams); the cell fields (particle, kind, color,
+# halfLengths, shapeIndices, velocity, angularVelocity, axis) carry each particle's values. vtkFeatureEdges finds no
+# boundary edge and vtkMassProperties the same volumes. The contact network of a resting pile (wall, two
+# super-ellipsoids, a clump): one line per contact with a non-zero normal force, its normalForce equal to the
+# interaction's; particles.pvd and contacts.pvd list every snapshot at its simulation time, and each listed file exists.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkScenarioVtk.py
 O.reset()
 
@@ -26,24 +26,30 @@ from superellipsoid.scenario import ResultWriter
 from superellipsoid.testing import check
 
 
+def _read(path):
+	"""The dataset of a VTK XML file (.vtu or .vtp), read by VTK's reader."""
+	import vtk
+	reader = vtk.vtkXMLUnstructuredGridReader() if path.endswith('.vtu') else vtk.vtkXMLPolyDataReader()
+	reader.SetFileName(path)
+	reader.Update()
+	check(reader.GetErrorCode() == 0 and reader.GetOutput().GetNumberOfPoints() > 0, "VTK cannot read %s" % path)
+	return reader.GetOutput()
+
+
 def _readVtk(path):
-	"""(points, polygons, cell arrays by name) of a legacy ASCII polydata file written by ResultWriter."""
-	tokens = open(path).read().split('\n')
-	at = next(i for i, line in enumerate(tokens) if line.startswith('POINTS'))
-	nPoints = int(tokens[at].split()[1])
-	points = np.loadtxt(tokens[at + 1:at + 1 + nPoints])
-	at += 1 + nPoints
-	nPolygons = int(tokens[at].split()[1])
-	polygons = [[int(v) for v in line.split()[1:]] for line in tokens[at + 1:at + 1 + nPolygons]]
-	at += 1 + nPolygons
-	cells = {'particle': np.array([int(v) for v in tokens[at + 3:at + 3 + nPolygons]])}
-	at += 3 + nPolygons
-	check(tokens[at].startswith('FIELD'), "no FIELD block of cell arrays after the particle ids: %r" % tokens[at])
-	for _ in range(int(tokens[at].split()[2])):
-		at += 1
-		cells[tokens[at].split()[0]] = np.loadtxt(tokens[at + 1:at + 1 + nPolygons])
-		at += nPolygons
+	"""(points, polygons, cell arrays by name) of a particles file written by ResultWriter, read by VTK's reader."""
+	from vtk.util.numpy_support import vtk_to_numpy
+	grid = _read(path)
+	points = vtk_to_numpy(grid.GetPoints().GetData()).astype(float)
+	polygons = [[grid.GetCell(k).GetPointId(v) for v in range(grid.GetCell(k).GetNumberOfPoints())] for k in range(grid.GetNumberOfCells())]
+	data = grid.GetCellData()
+	cells = {data.GetArrayName(k): vtk_to_numpy(data.GetArray(k)) for k in range(data.GetNumberOfArrays())}
 	return points, polygons, cells
+
+
+def _triangles(polygons):
+	"""The triangles of the cells: a quad (a, b, c, d) is the triangles (a, b, c), (a, c, d) of Superellipsoid.surfaceMesh."""
+	return [(p[0], p[k], p[k + 1]) for p in polygons for k in range(1, len(p) - 1)]
 
 
 def _enclosedVolume(points, polygons):
@@ -69,6 +75,7 @@ def _vtkCheck():
 	print("checkScenarioVtk: %d points, %d polygons, %d meshes" % (len(points), len(polygons), len(meshes)))
 	check(len(meshes) == 2 + 5, "expected 7 closed meshes (2 super-ellipsoids, 5 members), got %d" % len(meshes))
 	for (particle, _), mesh in meshes.items():
+		mesh = _triangles(mesh)
 		edges = collections.Counter(tuple(sorted((p[k], p[(k + 1) % len(p)]))) for p in mesh for k in range(len(p)))
 		open_ = sum(1 for n in edges.values() if n != 2)
 		volume = _enclosedVolume(points, mesh)
@@ -79,7 +86,7 @@ def _vtkCheck():
 		else:
 			exact = body.shape.volume()
 		print(
-		        "checkScenarioVtk: particle %d: %d polygons, %d edges not shared by exactly two, volume %.6g vs %.6g (%+.2f %%)" %
+		        "checkScenarioVtk: particle %d: %d triangles, %d edges not shared by exactly two, volume %.6g vs %.6g (%+.2f %%)" %
 		        (particle, len(mesh), open_, volume, exact, 100 * (volume / exact - 1))
 		)
 		check(open_ == 0, "particle %d: %d open or over-shared edges" % (particle, open_))
@@ -90,8 +97,12 @@ def _vtkCheck():
 	check(np.allclose(cells['color'][first], O.bodies[ellipsoid].shape.color), "color field: %s" % cells['color'][first][0])
 	axis = np.array(O.bodies[blocky].state.ori * Vector3(1, 0, 0))
 	check(
-	        np.allclose(cells['axis'][cells['particle'] == blocky], axis) and np.allclose(cells['shapeIndices'][cells['particle'] == blocky], [4, 3, 0]),
+	        np.allclose(cells['axis'][cells['particle'] == blocky], axis) and np.allclose(cells['shapeIndices'][cells['particle'] == blocky], [4, 3]),
 	        "axis / shapeIndices fields of the blocky particle"
+	)
+	check(
+	        np.all(cells['kind'][first] == 0) and np.all(cells['kind'][cells['particle'] == clump] == 2),
+	        "kind field: %s, %s" % (cells['kind'][first][0], cells['kind'][cells['particle'] == clump][0])
 	)
 
 
@@ -128,16 +139,22 @@ def _vtkReaderCheck():
 	writer.snapshot(ids)
 	O.run(20, True)
 	particlesPath = writer.snapshot(ids)
-	reader = vtk.vtkPolyDataReader()
-	reader.SetFileName(particlesPath)
-	reader.Update()
-	mesh = reader.GetOutput()
+	check(particlesPath.endswith('.vtu'), "the particles file %s is not a .vtu" % particlesPath)
+	header = open(particlesPath, 'rb').read(400).decode('ascii', 'replace')
+	check(
+	        'compressor="vtkZLibDataCompressor"' in header and 'header_type="UInt64"' in header,
+	        "%s is not zlib-compressed VTK XML: %s" % (particlesPath, header)
+	)
+	surface = vtk.vtkGeometryFilter()
+	surface.SetInputData(_read(particlesPath))
+	surface.Update()
+	mesh = surface.GetOutput()
 	points, polygons, cells = _readVtk(particlesPath)
 	check(
 	        mesh.GetNumberOfPolys() == len(polygons) and mesh.GetNumberOfPoints() == len(points),
-	        "VTK reads %d polygons, %d points; written %d, %d" % (mesh.GetNumberOfPolys(), mesh.GetNumberOfPoints(), len(polygons), len(points))
+	        "VTK's surface has %d polygons, %d points; the grid %d, %d" % (mesh.GetNumberOfPolys(), mesh.GetNumberOfPoints(), len(polygons), len(points))
 	)
-	for name in ('particle', 'color', 'halfLengths', 'shapeIndices', 'velocity', 'angularVelocity', 'axis'):
+	for name in ('particle', 'kind', 'color', 'halfLengths', 'shapeIndices', 'velocity', 'angularVelocity', 'axis'):
 		check(mesh.GetCellData().GetArray(name) is not None, "VTK finds no cell array %r" % name)
 	edges = vtk.vtkFeatureEdges()
 	edges.SetInputData(mesh)
@@ -161,11 +178,8 @@ def _vtkReaderCheck():
 	check(edges.GetOutput().GetNumberOfLines() == 0, "vtkFeatureEdges finds %d open or non-manifold edges" % edges.GetOutput().GetNumberOfLines())
 	check(abs(mass.GetVolume() / exact - 1) < 0.01, "vtkMassProperties volume %g, exact %g" % (mass.GetVolume(), exact))
 
-	contactsPath = particlesPath.replace('particles_', 'contacts_')
-	reader = vtk.vtkPolyDataReader()
-	reader.SetFileName(contactsPath)
-	reader.Update()
-	network = reader.GetOutput()
+	contactsPath = particlesPath.replace('particles_', 'contacts_').replace('.vtu', '.vtp')
+	network = _read(contactsPath)
 	loaded = [i for i in O.interactions if i.isReal and i.phys.normalForce.norm() > 0]
 	print("checkScenarioVtk: contact network: %d lines, %d loaded interactions" % (network.GetNumberOfLines(), len(loaded)))
 	check(
