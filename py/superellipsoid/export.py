@@ -875,19 +875,21 @@ def _importClump(pos, ori, data, material, where):
 	from yade import utils
 	from yade.minieigenHP import Matrix3
 	volume, inertia, members = data
-	# Built about the origin in the clump's own frame, so that YADE's frame comes out as the identity up to rounding
-	# (then the written pose is kept exactly) or as a symmetry of the members, composed with the written orientation.
-	clumpId, memberIds = O.bodies.appendClumped([utils.sphere(Vector3(*m[:3]), float(m[3]), material=material) for m in members], discretization=0)
+	local, radii = members[:, :3], members[:, 3]
+	# Members laid out about the origin in their written frame: YADE's frame of them is the identity up to rounding (the
+	# written pose is then kept exactly) or a symmetry of theirs, e.g. two axes reversed (the signs of Eigen's
+	# eigenvectors follow the rounding; YADE keeps each member's centre in its frame hidden from Python), composed with
+	# the written orientation so that the members land where the file puts them.
+	clumpId, memberIds = O.bodies.appendClumped([utils.sphere(Vector3(*c), float(r), material=material) for c, r in zip(local, radii)], discretization=0)
 	clump = O.bodies[clumpId]
 	state = clump.state
 	frame = np.array(state.ori.toRotationMatrix()) if len(members) > 1 else np.eye(3)
 	shift = np.array(_vec(state.pos)) if len(members) > 1 else np.zeros(3)
-	size = np.abs(members[:, :3]).max() + members[:, 3].max()
 	localInertia = frame.T @ np.diag(inertia) @ frame
 	if np.abs(localInertia - np.diag(np.diag(localInertia))).max() > 1e-9 * max(inertia):
 		O.bodies.erase(clumpId, True)
 		raise ValueError("%s: the members have equal moments where the clump's inertia %r has not: no frame fits both" % (where, tuple(inertia)))
-	if np.abs(frame - np.eye(3)).max() < 1e-12 and np.abs(shift).max() < 1e-12 * size:
+	if np.abs(frame - np.eye(3)).max() < 1e-12 and np.abs(shift).max() < 1e-12 * (np.abs(local).max() + radii.max()):
 		state.ori, state.pos = ori, pos
 	else:
 		target = rotationMatrices([[ori[3], ori[0], ori[1], ori[2]]])[0]
@@ -897,10 +899,9 @@ def _importClump(pos, ori, data, material, where):
 	state.inertia = Vector3(*(np.diag(localInertia) * material.density))
 	state.refPos, state.refOri = state.pos, state.ori
 	relative = clump.shape.members
-	for memberId in memberIds:
+	for memberId in memberIds:  # their orientations follow the clump's at its first step, as for any new clump
 		member = O.bodies[memberId].state
 		member.pos = member.refPos = state.pos + state.ori * relative[memberId][0]
-		member.ori = member.refOri = state.ori * relative[memberId][1]
 	clump.material = material  # as multisphere does: yade.mpy reads every body's material
 	clump.aspherical = bool(np.ptp(inertia) > 0)
 	return clumpId
