@@ -374,7 +374,7 @@ def _contactArrays(wanted):
 		rows.append(
 		        (
 		                _vec(first.state.pos) if first.id in wanted else point, _vec(second.state.pos) if second.id in wanted else point, first.id,
-		                second.id, point, _vec(interaction.geom.normal), _vec(force), _vec(phys.shearForce)
+		                second.id, point, _vec(interaction.geom.normal), _vec(force), _vec(getattr(phys, 'shearForce', (0.0, 0.0, 0.0)))
 		        )
 		)
 	n = len(rows)
@@ -647,8 +647,9 @@ def VtkRecorder(out, iterPeriod=1000, what=WHAT, mode='surface', subdivisions=DE
 	series' entries are kept in ``O.tags`` (key ``superellipsoid.export.vtk.<out>:<files>``), so a scene saved with
 	``O.save`` and loaded in a fresh yade or a yade-batch job goes on recording into the same series without the script
 	defining the recorder again: the collections keep the snapshots the saved run had written and replace those of
-	another continuation. The package must be importable where the scene is loaded. The cost of a snapshot:
-	SNAPSHOT_COST.
+	another continuation. The package must be importable where the scene is loaded. Two recorders may share a folder
+	if they write different files (surfaces and contacts in one, glyphs in the other). Particles of `ids` erased later
+	are left out. The cost of a snapshot: SNAPSHOT_COST.
 	"""
 	iterPeriod = _checkedInteger(iterPeriod, 'iterPeriod', 1, meaning=' (steps between snapshots)')
 	settings = dict(out=_checkedPath(out, 'out'), what=list(_checkedWhat(what)), mode=_checkedMode(mode), subdivisions=_checkedSubdivisions(subdivisions))
@@ -659,8 +660,12 @@ def VtkRecorder(out, iterPeriod=1000, what=WHAT, mode='surface', subdivisions=DE
 
 
 def record(settings):
-	"""Write one snapshot of a :func:`VtkRecorder` (whose PyRunner calls this with the recorder's arguments)."""
+	"""Write one snapshot of a :func:`VtkRecorder` (whose PyRunner calls this with the recorder's arguments); particles
+	of its ids that are no longer in the scene are left out."""
 	tag = TAG_PREFIX + settings['out'] + ':' + ','.join(_fileName(w, settings['mode']) for w in settings['what'])
+	settings = dict(settings)
+	if settings['ids'] is not None:
+		settings['ids'] = [i for i in settings['ids'] if i < len(O.bodies) and O.bodies[i] is not None]
 	return VtkSeries(tag=tag, **settings).write()
 
 
