@@ -73,8 +73,9 @@ set(PLUGIN_INSTALL_DIR "${YADE_LIB_DIR}/superellipsoid" CACHE PATH "Folder (walk
 set(PYTHON_INSTALL_DIR "${YADE_PYTHON_SITE_DIR}" CACHE PATH "Folder on yade's sys.path for the Python package")
 install(TARGETS superellipsoid ${SUPERELLIPSOID_GL_TARGET} LIBRARY DESTINATION ${PLUGIN_INSTALL_DIR})
 install(DIRECTORY py/superellipsoid DESTINATION ${PYTHON_INSTALL_DIR} PATTERN "__pycache__" EXCLUDE)
-# The scenario scripts travel with the package, so that the installed checks (yade --check) find them.
+# The scenario scripts and the test fixtures travel with the package, so that the installed checks (yade --check) find them.
 install(DIRECTORY scripts/ DESTINATION ${PYTHON_INSTALL_DIR}/superellipsoid/scripts PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY tests/fixtures/ DESTINATION ${PYTHON_INSTALL_DIR}/superellipsoid/fixtures)
 # Our checks beside YADE's own, so that `yade --check` runs them too.
 file(GLOB CHECK_SCRIPTS tests/checks/check*.py)
 install(FILES ${CHECK_SCRIPTS} DESTINATION ${YADE_LIB_DIR}/py/yade/tests/checks)

@@ -36,15 +36,15 @@ def engines(
 	:param float rollingFriction: rolling resistance coefficient of every contact [-] (0: none, as YADE's and LIGGGHTS'
 	    defaults; :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.rollingFriction`). Without it a rounded (blocky)
 	    particle can roll and rock on its rounded edges and corners for ever, as a sphere rolls, since a rolling point
-	    contact dissipates nothing. Blocky shapes that must come to rest should take 0.1: a rounded cube (s = 4, 10 mm,
-	    e = 0.5, friction 0.5) and a rod of aspect 3 dropped tilted on a wall then rest (Ek/(M g D) < 1e-8) within
-	    0.37 s (tests/checks/checkContactSettling.py, three tilts each); without it the cube still had Ek/(M g D) =
-	    0.04-0.08 after 1 s, and at 0.05 the rod still rocked on its nearly flat side at ~1e-6.
+	    contact dissipates nothing. Blocky shapes that must come to rest should take 0.2: a rounded cube (s = 4, 10 mm,
+	    e = 0.5, friction 0.5) and a rod of aspect 3 dropped in four tilts on a wall then rest (Ek/(M g D) < 1e-8)
+	    within 0.34 s (tests/checks/checkContactSettling.py); at 0.1 one rod still rocked on its nearly flat side at
+	    1e-7 - 1e-6 after 2 s, and without it the cube still had Ek/(M g D) = 1e-3 - 4e-2.
 	:param bool twistingResistance: resist relative spin about the contact normal as Coulomb friction over Hertz's
 	    contact area does (Lubkin 1951; :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.twistingResistance`); no new
 	    parameter, the friction coefficient and the contact radius set it. Without it (YADE's and LIGGGHTS' Hertz-Mindlin)
 	    a particle can spin on a corner, or on a face touched at one point, like a top: the cube above, with
-	    rollingFriction 0.1, still had Ek/(M g D) up to 2e-3 after 1 s.
+	    rollingFriction 0.2, still had Ek/(M g D) = 4e-4 - 1e-2 after 2 s (docs/physics.md, Twisting resistance).
 	:param bool linear: linear spring-dashpot instead of Hertz-Mindlin (needs normalStiffness [N/m]).
 	:param float relativeTolerance: Newton tolerance relative to the smaller body's smallest half-length [-]; None:
 	    the functors' default (:yref:`Ig2_Superellipsoid_Newton.relativeTolerance`, 1e-6).
@@ -58,7 +58,7 @@ def engines(
 	    that sees super-ellipsoids (:yref:`SuperellipsoidCollider.superellipsoidVerletDist`). Smaller margins leave
 	    fewer potential pairs for the interaction loop to visit each step while the collider runs more often: with the
 	    rotation margin of 0.02 rad the super-ellipsoids' flowing bed keeps half as many and runs 0.8x as long, with the
-	    collider at about 1 % of the step; spheres gain nothing below 0.1 and clumps lose (README, Performance).
+	    collider at about 1 % of the step; spheres gain nothing below 0.1 and clumps lose (docs/performance.md).
 	:return: [ForceResetter, SuperellipsoidCollider, InteractionLoop, ContactBookkeeper, SuperellipsoidIntegrator]
 	    (YADE's NewtonIntegrator with a symplectic rotation of aspherical bodies and their right kinetic energy in
 	    ``O.energy``, which every contact feeds when ``O.trackEnergy`` is set); the collider

@@ -95,7 +95,7 @@ COMMON_OPTIONS = [
                 dict(
                         type=nonNegativeFloat,
                         default=0.0,
-                        help="rolling resistance coefficient mu_r [-] of engines(); blocky shapes take 0.1 to come to rest; default %(default)s"
+                        help="rolling resistance coefficient mu_r [-] of engines(); blocky shapes take 0.2 to come to rest; default %(default)s"
                 )
         ),
         (

@@ -42,17 +42,27 @@ def slowCheck(name, run):
 	run()
 
 
-def scenarioScript(name):
-	"""Path of a scenario script (e.g. 'packing.py'): the repository's scripts/ when the check runs from a checkout
-	(``yade -n -x tests/checks/...``), else the copy installed in this package (``yade --check``)."""
-	folders = [os.path.join(os.path.dirname(os.path.abspath(__file__)), 'scripts')]
+def _shippedFile(repositoryFolder, installedFolder, name):
+	"""Path of a file of the repository's `repositoryFolder` when the check runs from a checkout (``yade -n -x
+	tests/checks/...``), else of its copy installed in this package's `installedFolder` (``yade --check``)."""
+	folders = [os.path.join(os.path.dirname(os.path.abspath(__file__)), installedFolder)]
 	if sys.argv and sys.argv[0]:  # empty under ``yade --check``, which runs the installed checks
-		folders.insert(0, os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), '..', '..', 'scripts'))
+		folders.insert(0, os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), '..', '..', repositoryFolder))
 	for folder in folders:
 		path = os.path.normpath(os.path.join(folder, name))
 		if os.path.isfile(path):
 			return path
-	raise YadeCheckError("scenario script %s not found (neither in the repository's scripts/ nor installed)" % name)
+	raise YadeCheckError("%s not found (neither in the repository's %s/ nor installed)" % (name, repositoryFolder))
+
+
+def scenarioScript(name):
+	"""Path of a scenario script (e.g. 'packing.py'), in the checkout or installed."""
+	return _shippedFile('scripts', 'scripts', name)
+
+
+def fixturePath(name):
+	"""Path of a test fixture (tests/fixtures/NAME), in the checkout or installed."""
+	return _shippedFile(os.path.join('tests', 'fixtures'), 'fixtures', name)
 
 
 def runLogged(command, folder, name, environment=None, timeout=900):

@@ -4,10 +4,11 @@
 #     horizontal, centre height = c - delta with the Hertz static overlap delta = (3 m g / (4 E* sqrt(R*)))^(2/3)
 #     and R* Hertz's elliptical radius for the principal curvatures c/a^2, c/b^2 at the bottom point (evaluated
 #     independently: testing.hertzEllipticalRadius), normal force = m g. Rolling resistance (engines(rollingFriction=
-#     0.05)) is needed: a smooth spheroid lying on its side rolls and rocks like a cylinder and nothing in a point
+#     0.1)) is needed: a smooth spheroid lying on its side rolls and rocks like a cylinder and nothing in a point
 #     contact dissipates that (without it, after 1.5 s it still rocks: printed for information). With it any tilt
-#     whose gravity moment m g (a^2/c - c) theta stays below the plastic limit mu_r R* m g is a rest position, so the
-#     long axis is horizontal within theta* = mu_r R* / (a^2/c - c) (0.036 rad here), and the centre height is that of
+#     whose gravity moment m g (a^2/c - c) theta stays below the plastic limit mu_r R_r m g is a rest position (R_r the
+#     rolling lever, R* bounded by the branch: c here), so the long axis is horizontal within theta* = mu_r R_r / (a^2/c - c)
+#     (0.033 rad here), and the centre height is that of
 #     the tilted ellipsoid's lowest point minus delta;
 # (b) the same ellipsoid on a facet floor (yade.geom.facetBox bottom, dropped away from its diagonal), same answer;
 # (c) a block-like particle (s1 = s2 = 8, half-lengths (0.02, 0.015, 0.01)) dropped tilted onto the facet floor and onto
@@ -55,16 +56,16 @@ def _seRestCheck():
 	)
 	Estar = E / (2 * (1 - nu * nu))
 	Rstar = hertzEllipticalRadius(c / (a * a), c / (b * b))
-	tiltBound = 0.05 * Rstar / (a * a / c - c)
+	tiltBound = 0.1 * min(Rstar, c) / (a * a / c - c)  # the rolling lever: R* bounded by the branch, ~c
 	for floor in ('wall', 'facets'):
-		s, R, real, force, failures = drop((a, b, c), (2, 2), floor, 0.05)
+		s, R, real, force, failures = drop((a, b, c), (2, 2), floor, 0.1)
 		m = s.mass
 		delta = (3 * m * g / (4 * Estar * math.sqrt(Rstar)))**(2.0 / 3)
 		longAxisTilt = abs(R[2, 0])  # z component of the local x (long) axis
 		zRef = math.sqrt(c * c * (1 - longAxisTilt**2) + a * a * longAxisTilt**2) - delta  # lowest point of the tilted ellipsoid
 		hertzRadii = [I.geom.hertzRadius for I in real]
 		print(
-		        "checkContactRest: ellipsoid on %s, rollingFriction 0.05: z = %.7f (lowest point - delta_Hertz = %.7f, delta = %.3g), long axis z-component %.2g, "
+		        "checkContactRest: ellipsoid on %s, rollingFriction 0.1: z = %.7f (lowest point - delta_Hertz = %.7f, delta = %.3g), long axis z-component %.2g, "
 		        "|v| = %.2g, |w| = %.2g, %d contact(s), R* = %s (analytic %.5f), F = %s (m g = %.5f); Newton failures %d" % (
 		                floor, s.pos[2], zRef, delta, longAxisTilt, s.vel.norm(), s.angVel.norm(), len(real), ["%.5f" % r for r in hertzRadii
 		                                                                                                      ], Rstar, force, m * g, failures
@@ -86,7 +87,7 @@ def _seRestCheck():
 	# (the deepest point moves across the face as tilt^(1/(s-1))), so explicit time stepping leaves a bounded chatter:
 	# the contact point hops between the corners of the face's flat region every step, the body tilting by ~1e-6 rad.
 	# Required: flat, at the right height, no bounce, and the rotation averaged over a window ~0 (chatter, not
-	# rocking); nothing resists a spin about the vertical (no torsional friction in a point contact): printed only.
+	# rocking); the spin about the vertical (stopped by the twisting resistance) is printed.
 	hl = (0.02, 0.015, 0.01)
 	for floor in ('facets', 'wall'):
 		s, R, real, force, failures = drop(hl, (8, 8), floor, 0.0)

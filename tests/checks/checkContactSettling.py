@@ -1,24 +1,27 @@
 # -*- coding: utf-8
 # Check that blocky particles come to rest (issue on energy, item 4): a rounded cube (half-lengths 5 mm, s1 = s2 = 4)
-# and a rod (15 x 5 x 5 mm, s = 4), each dropped from 2 mm onto a Wall in three random tilts, e = 0.5, friction 0.5,
-# with engines()' twisting resistance and rollingFriction = 0.1 (the value engines() recommends for blocky shapes):
+# and a rod (15 x 5 x 5 mm, s = 4), each dropped from 2 mm onto a Wall in four tilts (three random, and the drop of
+# scripts/liggghts_energy.py), e = 0.5, friction 0.5, with engines()' twisting resistance and rollingFriction = ROLLING
+# (0.2, the value engines() recommends for blocky shapes):
 # (a) each comes to rest, Ek / (M g D) < 1e-8 from then on (D the volume-equivalent diameter), within REST_TIME of its
-#     release; measured over the three tilts: cube 0.31-0.37 s, rod 0.30-0.35 s (0.19-0.29 s at 0.2), so REST_TIME = 1 s;
-# (b) at rest it is in static equilibrium: the wall's force over 200 steps = M g (1e-4), its lowest point below the wall by an overlap
-#     under 1 % of its smallest half-length, and gravity's moment about the contact point within the rolling resistance's
-#     plastic limit mu_r R_r M g (a face down, or a small tilt on a rounded edge that the rolling resistance holds);
-# (c) O.energy.total() stays within 1 % of the energy dissipated (gravity's work released, the rest dissipated);
+#     release; measured over the four tilts: cube 0.19-0.24 s, rod 0.21-0.34 s, so REST_TIME = 1 s (at 0.1: 0.31-0.38 s,
+#     but the rod of the LIGGGHTS drop keeps rocking on its nearly flat side at 1e-7 - 1e-6, its single contact point
+#     running over the face, beyond what the rolling resistance's limit mu_r R_r F_n holds);
+# (b) at rest it is in static equilibrium: the wall's force over 200 steps = M g (1e-4), its lowest point below the wall
+#     by an overlap under 1 % of its smallest half-length, and gravity's moment about the contact point within the
+#     rolling resistance's plastic limit mu_r R_r M g (a face down, or a small tilt that the rolling resistance holds);
+# (c) O.energy.total() stays within 1 % of gravity's work;
 # (d) no Newton failures.
-# For information (not checked), the same drops without twisting resistance (spin about the contact normal free, as in
-# YADE's Hertz-Mindlin), with rollingFriction 0.05 and without rolling resistance: a particle that ends spinning on a
-# corner, or rolling on its rounded edges, keeps its energy, as a spinning top or a rolling sphere does with point
-# contacts; at 0.05 the rod rocks on its nearly flat side (its single contact point running over the face) at
-# Ek/(M g D) ~ 1e-6.
+# For information (not checked), two of the drops without twisting resistance (spin about the contact normal free, as
+# in YADE's Hertz-Mindlin: the cube ends spinning on a corner like a top, 4e-4 - 1e-2 after 2 s), with rollingFriction
+# 0.1 and without rolling resistance (rolling and rocking on the rounded edges, which dissipates nothing at a point
+# contact, as a sphere rolls for ever: 1e-3 - 4e-2).
 O.reset()
 
 from superellipsoid.testing import check
 
 REST_TIME = 1.0
+ROLLING = 0.2  # the rolling resistance engines() recommends for blocky shapes
 SHAPES = {'cube': (0.005, 0.005, 0.005), 'rod': (0.015, 0.005, 0.005)}
 
 
@@ -31,11 +34,13 @@ def _settlingCheck():
 	g = 9.81
 
 	def tilt(seed):
+		if seed == 0:  # the drop of scripts/liggghts_energy.py: 30 degrees about x, then 20 about y
+			return Quaternion(Vector3(0, 1, 0), math.radians(20)) * Quaternion(Vector3(1, 0, 0), math.radians(30))
 		rng = random.Random(seed)
 		axis = Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized()
 		return Quaternion(axis, math.radians(rng.uniform(20, 40)))
 
-	def drop(halfLengths, orientation, twisting=True, rollingFriction=0.1, duration=REST_TIME):
+	def drop(halfLengths, orientation, twisting=True, rollingFriction=ROLLING, duration=REST_TIME):
 		"""Ek / (M g D) after each 0.01 s, the body and its wall; the time it fell below 1e-8 for good (None: never)."""
 		O.reset()
 		mat = O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=math.atan(0.5)))
@@ -47,7 +52,6 @@ def _settlingCheck():
 		O.dt = criticalTimeStep()
 		O.trackEnergy = True
 		mass, D = b.state.mass, (6 * b.shape.volume() / math.pi)**(1 / 3.0)
-		drop0 = mass * g * b.state.pos[2]
 		rest, ratio = None, 1.0
 		while O.time < duration:
 			O.run(max(1, int(0.01 / O.dt)), True)
@@ -55,13 +59,13 @@ def _settlingCheck():
 			kinetic = 0.5 * mass * b.state.vel.squaredNorm() + 0.5 * sum(b.state.inertia[i] * w[i]**2 for i in range(3))
 			ratio = kinetic / (mass * g * D)
 			rest = (rest if rest is not None else O.time) if ratio < 1e-8 else None
-		return rest, ratio, b, drop0
+		return rest, ratio, b, -O.energy['gravWork']
 
 	for name, halfLengths in SHAPES.items():
-		for seed in (1, 2, 3):
+		for seed in (0, 1, 2, 3):
 			rest, ratio, b, released = drop(halfLengths, tilt(seed))
 			print("checkContactSettling: %s tilt %d rests at %s s (Ek/(MgD) = %.1e at %.2f s)" % (name, seed, rest, ratio, O.time))
-			check(rest is not None, "%s tilt %d: not at rest after %.1f s (Ek/(MgD) = %.2e)" % (name, seed, REST_TIME, ratio))
+			check(rest is not None, "%s tilt %d: not at rest (Ek/(MgD) < 1e-8) after %.1f s (%.2e)" % (name, seed, REST_TIME, ratio))
 			bottom = (b.state.ori * b.shape.supportPoint(b.state.ori.conjugate() * Vector3(0, 0, -1)))[2] + b.state.pos[2]
 			check(0 < -bottom < 0.01 * min(halfLengths), "%s tilt %d: its lowest point at %.3g m for the wall at 0" % (name, seed, bottom))
 			contact = O.interactions[0, b.id].geom
@@ -70,9 +74,12 @@ def _settlingCheck():
 			arm[2] = 0
 			print(
 			        "checkContactSettling: %s tilt %d: gravity's arm about the contact %.2e m, mu_r R_r = %.2e m" %
-			        (name, seed, arm.norm(), 0.1 * lever)
+			        (name, seed, arm.norm(), ROLLING * lever)
 			)
-			check(arm.norm() <= 0.1 * lever * 1.001 + 1e-12, "%s tilt %d: gravity's moment exceeds the rolling resistance's limit" % (name, seed))
+			check(
+			        arm.norm() <= ROLLING * lever * 1.001 + 1e-12,
+			        "%s tilt %d: gravity's moment exceeds the rolling resistance's limit" % (name, seed)
+			)
 			weight = b.state.mass * g
 			carried = 0
 			for step in range(200):  # averaged: at Ek / (M g D) ~ 1e-11 the contact still oscillates by 1e-3 of the weight
@@ -87,9 +94,9 @@ def _settlingCheck():
 			check(failures == 0, "%s tilt %d: %d Newton failures" % (name, seed, failures))
 	for name, halfLengths in SHAPES.items():
 		for label, twisting, rolling in (
-		        ('without twisting resistance', False, 0.1), ('with rollingFriction 0.05', True, 0.05), ('without rolling resistance', True, 0.0)
+		        ('without twisting resistance', False, ROLLING), ('with rollingFriction 0.1', True, 0.1), ('without rolling resistance', True, 0.0)
 		):
-			ratios = [drop(halfLengths, tilt(seed), twisting, rolling)[1] for seed in (1, 2, 3)]
+			ratios = [drop(halfLengths, tilt(seed), twisting, rolling)[1] for seed in (0, 1)]
 			print(
 			        "checkContactSettling: %s %s, Ek/(MgD) after %.1f s: %s (for information)" %
 			        (name, label, REST_TIME, ', '.join('%.1e' % r for r in ratios))

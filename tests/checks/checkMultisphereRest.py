@@ -1,7 +1,7 @@
 # -*- coding: utf-8
 # Multi-sphere ellipsoids at rest on a Wall, against the super-ellipsoid of the same ellipsoid (0.02, 0.01, 0.01).
 # All bodies are released identically (centre (0.05, 0.003, 0.05), tilted 0.6 rad about (1, 0.5, 0.2), at rest),
-# with the same material and the same engines (engines(restitution=0.3, rollingFriction=0.05): clump members and
+# with the same material and the same engines (engines(restitution=0.3, rollingFriction=ROLLING = 0.1): clump members and
 # super-ellipsoids go through the same Ip2 and law, rolling resistance included -- tested in (c)).
 # (a) clumps of N = 9 and N = 5 spheres (odd N: a central member of radius c on the equator) end lying on their long
 #     side: the central member on the wall throughout the last 2 s of a 10 s run, the long axis (from the member
@@ -19,11 +19,13 @@
 #     differ by delta_sphere - delta_se plus the rise of the super-ellipsoid's tilt (delta_se with Hertz's elliptical
 #     R* for the curvatures c/a^2, c/b^2), since the central member reaches the ellipsoid's equator exactly; both long axes horizontal (orientations printed);
 # (c) rollingFriction acts on clumps as on super-ellipsoids: the N = 9 drop with rollingFriction 0 is still moving
-#     after 2 s (rocking on its central sphere) where the one with 0.05 is not.
+#     after 2 s (rocking on its central sphere) where the one with ROLLING is not.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkMultisphereRest.py
 O.reset()
 
 from superellipsoid.testing import check, hertzEllipticalRadius
+
+ROLLING = 0.1  # the rolling resistance engines() recommends for particles that must come to rest
 
 
 def _msRestCheck():
@@ -44,7 +46,7 @@ def _msRestCheck():
 
 	seRadius = hertzEllipticalRadius(c / (a * a), c / (b * b))  # Hertz's elliptical contact at the ellipsoid's side
 	deltaSphere, deltaSe = hertzOverlap(c), hertzOverlap(seRadius)
-	tiltBound = 0.05 * seRadius / (a * a / c - c)  # rest tilts allowed by rolling resistance mu_r = 0.05 (checkContactRest)
+	tiltBound = ROLLING * min(seRadius, c) / (a * a / c - c)  # rest tilts allowed by the rolling resistance (checkContactRest)
 
 	def scene(rollingFriction):
 		O.reset()
@@ -62,7 +64,7 @@ def _msRestCheck():
 			O.step()
 
 	# (b) reference: the super-ellipsoid
-	mat = scene(0.05)
+	mat = scene(ROLLING)
 	se = O.bodies.append(superellipsoid(start, hl, orientation=tilted, material=mat))
 	O.dt = criticalTimeStep(0.05)
 	O.run(int(1.5 / O.dt), True)
@@ -85,7 +87,7 @@ def _msRestCheck():
 	duration, window, every = 10.0, 2.0, 20
 	state2s = None
 	for N in (9, 5):
-		mat = scene(0.05)
+		mat = scene(ROLLING)
 		clump = multisphere(start, hl, N, orientation=tilted, material=mat)
 		O.dt = criticalTimeStep(0.05)
 		s = O.bodies[clump].state
@@ -194,8 +196,8 @@ def _msRestCheck():
 	s = O.bodies[clump].state
 	gaps = ((s.pos - state2s[0]).norm() / c, (s.vel - state2s[1]).norm(), rotationAngle(s.ori.conjugate() * state2s[2]), (s.angVel - state2s[3]).norm())
 	print(
-	        "checkMultisphereRest: clump N = 9 after 2 s with rollingFriction 0 vs 0.05: |dx|/c = %.2g, |dv| = %.2g, rotation %.2g rad, |dw| = %.2g; "
-	        "|w| %.3g rad/s without, %.3g with" % (gaps + (s.angVel.norm(), state2s[3].norm()))
+	        "checkMultisphereRest: clump N = 9 after 2 s with rollingFriction 0 vs %g: |dx|/c = %.2g, |dv| = %.2g, rotation %.2g rad, |dw| = %.2g; "
+	        "|w| %.3g rad/s without, %.3g with" % ((ROLLING,) + gaps + (s.angVel.norm(), state2s[3].norm()))
 	)
 	check(
 	        s.angVel.norm() > 100 * state2s[3].norm(),

@@ -13,7 +13,6 @@ O.reset()
 import json
 import os
 import shutil
-import sys
 import tempfile
 
 from superellipsoid.testing import check, runLogged
@@ -62,11 +61,17 @@ def departure(a, b):
 	return max(abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra, rb))
 
 
-if len(sys.argv) > 2 and sys.argv[1] == '--resume':  # the fresh process
-	O.load(sys.argv[2])
-	with open(sys.argv[3], 'w') as out:
-		json.dump({'iter': O.iter, 'poses': runOn(N)}, out)
-	sys.exit(0)
+# The fresh process (a script of its own: under yade --check this one has no path to run again).
+RESUME = """
+import json
+O.load(%r)
+O.run(%d, True)
+early = [list(b.state.pos) + [b.state.ori[i] for i in range(4)] for b in O.bodies]
+O.run(%d, True)
+late = [list(b.state.pos) + [b.state.ori[i] for i in range(4)] for b in O.bodies]
+with open('resumed.json', 'w') as out:
+	json.dump({'iter': O.iter - %d, 'poses': [early, late]}, out)
+"""
 
 folder = tempfile.mkdtemp(prefix='checkRestartExact')
 try:
@@ -78,7 +83,9 @@ try:
 	saved = os.path.join(folder, 'bed.yade.gz')
 	O.save(saved)
 	reference = runOn(N)
-	status, output = runLogged(['yade', '-j1', '-n', '-x', os.path.abspath(sys.argv[0]), '--resume', saved, 'resumed.json'], folder, 'resumed')
+	with open(os.path.join(folder, 'resume.py'), 'w') as script:
+		script.write(RESUME % (saved, N // 10, N - N // 10, N))
+	status, output = runLogged(['yade', '-j1', '-n', '-x', 'resume.py'], folder, 'resumed')
 	check(status == 0, "the resumed run failed:\n%s" % output[-1500:])
 	with open(os.path.join(folder, 'resumed.json')) as handle:
 		resumed = json.load(handle)

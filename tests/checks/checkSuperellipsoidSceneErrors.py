@@ -8,7 +8,11 @@
 # (b) a body with a non-finite position (NaN), a sphere and a super-ellipsoid;
 # (c) a contact of another geometry type (YADE's own ScGeom functor added by hand) without the Ip2's sphereFunctor;
 # (d) a coefficient of restitution outside (0, 1] given to the Ip2, at construction and when set later: ValueError;
-# (e) the Ip2 switched to the linear law without a stiffness after engines() made it.
+# (e) the Ip2 switched to the linear law without a stiffness after engines() made it;
+# (f) YADE's VTKRecorder with its 'stress' recorder ('all', its default): it reads every contact as YADE's ScGeom and
+#     crashed the process at its first contact; refused by ContactBookkeeper, and the recorders without it run;
+# (g) a material the law cannot serve (ElastMat aborted YADE's physics dispatch; CohFrictMat ran as FrictMat, its
+#     cohesion ignored): refused by SuperellipsoidCollider, and the scene steps again with FrictMat.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkSuperellipsoidSceneErrors.py
 import math
 
@@ -125,12 +129,39 @@ def _restitution():
 	_raises(setBad, ValueError, 'shearRestitution', 'Ip2.shearRestitution = 2')
 
 
+def _vtkRecorderStress():
+	import shutil
+	import tempfile
+	folder = tempfile.mkdtemp(prefix='checkSuperellipsoidSceneErrors')
+	try:
+		_pile()
+		O.step()
+		check(any(I.isReal for I in O.interactions), "VTKRecorder: the pile has no contact to crash on")
+		O.engines = O.engines + [VTKRecorder(fileName=folder + '/vtk-', recorders=['all'], iterPeriod=1)]
+		_refusedByRun("'stress'", "VTKRecorder(recorders=['all'])")
+		O.engines = O.engines[:-1] + [VTKRecorder(fileName=folder + '/vtk-', recorders=['spheres', 'intr'], iterPeriod=1)]
+		_stepsAgain("VTKRecorder(recorders=['spheres', 'intr'])")
+	finally:
+		shutil.rmtree(folder, ignore_errors=True)
+
+
+def _unservedMaterials():
+	for material in (ElastMat(young=1e7, poisson=0.3, density=2500), CohFrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5)):
+		_pile()
+		O.bodies[2].material = material
+		_refusedByRun(type(material).__name__, "a body of %s" % type(material).__name__)
+		O.bodies[2].material = O.materials[0]
+		_stepsAgain("%s replaced by FrictMat" % type(material).__name__)
+
+
 try:
 	_periodic()
 	_nonFinite()
 	_foreignGeometry()
 	_restitution()
 	_linearWithoutStiffness()
+	_vtkRecorderStress()
+	_unservedMaterials()
 	print('checkSuperellipsoidSceneErrors: passed')
 finally:
 	O.reset()

@@ -299,6 +299,7 @@ Vec3 surfacePoint(const ShapeParams& p, double eta, double omega)
 
 double boundingRadius(const ShapeParams& p)
 {
+	if (isEllipsoid(p)) return p.halfLengths.maxCoeff() * (1 + 1e-9); // its longest semi-axis, inflated as the search's
 	// Maximise |x|^2 over the first octant of the parametric surface (the shape has all three mirror symmetries):
 	// coarse grid, then a shrinking pattern search from every grid local maximum (there may be several basins).
 	constexpr int       n       = 16;

@@ -242,6 +242,19 @@ void SuperellipsoidCollider::action()
 		if (b && b->bound && dynamic_cast<const Superellipsoid*>(b->shape.get())) rotatingBodies.push_back(b->id);
 }
 
+namespace {
+	// The plugin's law takes young, poisson, density and frictionAngle of FrictMat: another material would abort YADE's
+	// physics dispatch (ElastMat) or have what it adds ignored (CohFrictMat's cohesion, ViscElMat's own law).
+	std::runtime_error unservedMaterial(const Body& b)
+	{
+		const std::string kind = b.material->getClassName();
+		return std::runtime_error(
+		        "SuperellipsoidCollider: body " + std::to_string(b.id) + " has a " + kind + " material; the plugin's contact law "
+		        + "(Ip2_FrictMat_FrictMat_SuperellipsoidPhys) serves FrictMat (young, poisson, density, frictionAngle) only"
+		        + (dynamic_cast<const FrictMat*>(b.material.get()) ? ", and would ignore what " + kind + " adds" : "") + ": give it a FrictMat");
+	}
+}
+
 void SuperellipsoidCollider::refuseInvalidScene() const
 {
 	// Two bodies can touch through two of their periodic images once the cell is narrower than twice their span, and
@@ -252,6 +265,7 @@ void SuperellipsoidCollider::refuseInvalidScene() const
 		if (!b->state->pos.allFinite() || !b->state->ori.coeffs().allFinite())
 			throw std::runtime_error(
 			        "SuperellipsoidCollider: body " + std::to_string(b->id) + " has a non-finite position or orientation (state.pos, state.ori)");
+		if (b->material && b->material->getClassIndex() != FrictMat::getClassIndexStatic()) throw unservedMaterial(*b);
 		if (4 * enclosingRadiusOf(b->shape.get()) > cellWidth)
 			throw std::runtime_error(
 			        "SuperellipsoidCollider: body " + std::to_string(b->id) + " (enclosing radius "

@@ -122,7 +122,7 @@ public:
 		"When facets are added, erased or replaced it also finds the edges shared by coplanar facets "
 		"(e.g. the diagonals of ``geom.facetBox`` faces), so that a flat contact across such an edge is counted once. "
 		"In a periodic cell (``O.periodic``, also sheared or deforming) the bounds are made in the cell's unsheared frame. "
-		"It refuses, with RuntimeError from ``O.step()``/``O.run()``, a body with a non-finite position or orientation, "
+		"It refuses, with RuntimeError from ``O.step()``/``O.run()``, a body with a non-finite position or orientation or a material other than FrictMat (the contact law serves FrictMat only), "
 		"a sphere or super-ellipsoid whose enclosing sphere is wider than half the narrowest width of the periodic cell "
 		"(two bodies would touch through two images, and YADE keeps one interaction per pair), "
 		"and reports there the errors its bound functors met.",

@@ -402,6 +402,15 @@ namespace {
 			return 0;
 	}
 
+	// Whether a facet's plane is farther from the particle's centre than its enclosing sphere reaches: no contact, found
+	// at the cost of a dot product (a slanted facet's box holds many particles that its plane does not come near).
+	bool beyondReach(const Facet& facet, const State& s1, const Particle& particle, const sqmath::Pose& pose)
+	{
+		const Vector3r normal = s1.ori * facet.normal, v0 = s1.pos + s1.ori * facet.vertices[0];
+		return math::abs((toYade(pose.position) - v0).dot(normal)) > particle.boundingRadius;
+	}
+	template <class BoundaryShape> bool beyondReach(const BoundaryShape&, const State&, const Particle&, const sqmath::Pose&) { return false; }
+
 	template <class BoundaryShape, class Functor>
 	bool boundaryContact(
 	        Functor&                       functor,
@@ -413,8 +422,9 @@ namespace {
 	        bool                           force,
 	        const shared_ptr<Interaction>& c)
 	{
-		const sqmath::Pose pose    = poseOf(s2, shift2);
-		const auto         contact = contactWith(static_cast<const BoundaryShape&>(boundary), s1, particle, pose, coplanarEdgesOf(functor, *c));
+		const sqmath::Pose pose = poseOf(s2, shift2);
+		if (!c->isReal() && !force && beyondReach(static_cast<const BoundaryShape&>(boundary), s1, particle, pose)) return false;
+		const auto contact = contactWith(static_cast<const BoundaryShape&>(boundary), s1, particle, pose, coplanarEdgesOf(functor, *c));
 		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, shift2, force, c);
 	}
 }

@@ -1,10 +1,12 @@
 #include "SuperellipsoidLaw.hpp"
 #include "Conversions.hpp"
 #include "FunctorErrors.hpp"
+#include <lib/pyutil/gil.hpp>
 #include <core/Clump.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
 #include <pkg/common/Facet.hpp>
+#include <algorithm>
 #include <omp.h>
 #include <stdexcept>
 #include <superellipsoid/math/RigidRotation.hpp>
@@ -12,7 +14,7 @@
 namespace yade {
 
 YADE_PLUGIN((
-        SuperellipsoidPhys)(SuperellipsoidSpringPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactRecorder)(ContactBookkeeper)(SuperellipsoidIntegrator));
+        SuperellipsoidPhys)(SuperellipsoidSpringPhys)(SuperellipsoidTwistPhys)(Ip2_FrictMat_FrictMat_SuperellipsoidPhys)(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin)(ContactRecorder)(ContactBookkeeper)(SuperellipsoidIntegrator));
 
 namespace {
 	void requireLinearStiffness(bool linear, Real normalStiffness)
@@ -86,7 +88,7 @@ namespace {
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
 	// contact crossed their shared edge): same plane, so the springs carry over as they are.
 	void inheritCoplanarHistory(
-	        const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidSpringPhys& phys)
+	        const PreviousContacts& previous, Body::id_t particle, Body::id_t facet, const SuperellipsoidGeom& geom, SuperellipsoidTwistPhys& phys)
 	{
 		if (const auto* before = previous.coplanarFacetContact(particle, facet, geom.normal)) {
 			phys.elasticShearForce = before->elasticShearForce;
@@ -153,7 +155,7 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	requireLinearStiffness(linear, normalStiffness);
 	const auto& mat1             = static_cast<const FrictMat&>(*m1);
 	const auto& mat2             = static_cast<const FrictMat&>(*m2);
-	auto        phys             = shared_ptr<SuperellipsoidSpringPhys>(new SuperellipsoidSpringPhys);
+	auto        phys             = shared_ptr<SuperellipsoidTwistPhys>(new SuperellipsoidTwistPhys);
 	phys->tangensOfFrictionAngle = math::tan(math::min(mat1.frictionAngle, mat2.frictionAngle));
 	phys->effectiveYoung         = sqmath::effectiveYoung(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
 	phys->effectiveShear         = sqmath::effectiveShear(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
@@ -180,7 +182,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::go(shared_ptr<IGeo
 }
 
 namespace {
-	sqmath::ContactParameters parametersOf(const SuperellipsoidSpringPhys& phys)
+	sqmath::ContactParameters parametersOf(const SuperellipsoidTwistPhys& phys)
 	{
 		sqmath::ContactParameters p;
 		p.model             = phys.linear ? sqmath::NormalModel::linear : sqmath::NormalModel::hertzMindlin;
@@ -201,7 +203,7 @@ namespace {
 	// The springs' state (tangential vectors rotated into the current contact plane).
 	// The springs' state; with `dashpots`, also the dashpots' forces of the previous step, which only the energy
 	// bookkeeping needs.
-	sqmath::ContactHistory historyOf(const SuperellipsoidSpringPhys& phys, const SuperellipsoidGeom& geom, bool dashpots)
+	sqmath::ContactHistory historyOf(const SuperellipsoidTwistPhys& phys, const SuperellipsoidGeom& geom, bool dashpots)
 	{
 		sqmath::ContactHistory h;
 		h.elasticShearForce = toMath(geom.rotateTangential(phys.elasticShearForce));
@@ -221,7 +223,7 @@ namespace {
 		return h;
 	}
 
-	void keepHistory(SuperellipsoidSpringPhys& phys, const sqmath::ContactHistory& h)
+	void keepHistory(SuperellipsoidTwistPhys& phys, const sqmath::ContactHistory& h)
 	{
 		phys.elasticShearForce     = toYade(h.elasticShearForce);
 		phys.rollingMoment         = toYade(h.rollingMoment);
@@ -256,16 +258,19 @@ namespace {
 
 	// Whether the law has not yet made the contact's spring: a new contact, or one of a scene saved before the spring
 	// existed (then made from the geometry).
-	bool springNotMade(const SuperellipsoidSpringPhys& phys) { return !(phys.forceCoefficient > 0); }
+	bool springNotMade(const SuperellipsoidTwistPhys& phys) { return !(phys.forceCoefficient > 0); }
 
-	// The physics of a contact as the law keeps it: a SuperellipsoidPhys of a scene saved before the springs existed is
-	// replaced by a SuperellipsoidSpringPhys with its values (the spring is then made from the geometry).
-	SuperellipsoidSpringPhys& springPhysOf(shared_ptr<IPhys>& ip)
+	// The physics of a contact as the law keeps it: a SuperellipsoidPhys or SuperellipsoidSpringPhys of a scene saved
+	// before their successors' state existed is replaced by a SuperellipsoidTwistPhys with their values (a spring not
+	// saved is then made from the geometry; no twisting resistance).
+	SuperellipsoidTwistPhys& springPhysOf(shared_ptr<IPhys>& ip)
 	{
-		if (ip->getClassIndex() == SuperellipsoidSpringPhys::getClassIndexStatic()) return static_cast<SuperellipsoidSpringPhys&>(*ip);
-		auto upgraded                               = shared_ptr<SuperellipsoidSpringPhys>(new SuperellipsoidSpringPhys);
-		static_cast<SuperellipsoidPhys&>(*upgraded) = static_cast<const SuperellipsoidPhys&>(*ip);
-		ip                                          = upgraded;
+		if (ip->getClassIndex() == SuperellipsoidTwistPhys::getClassIndexStatic()) return static_cast<SuperellipsoidTwistPhys&>(*ip);
+		auto upgraded = shared_ptr<SuperellipsoidTwistPhys>(new SuperellipsoidTwistPhys);
+		if (const auto* spring = dynamic_cast<const SuperellipsoidSpringPhys*>(ip.get())) static_cast<SuperellipsoidSpringPhys&>(*upgraded) = *spring;
+		else
+			static_cast<SuperellipsoidPhys&>(*upgraded) = static_cast<const SuperellipsoidPhys&>(*ip);
+		ip = upgraded;
 		return *upgraded;
 	}
 }
@@ -428,6 +433,48 @@ namespace {
 		return laws;
 	}
 
+	// Gives every interaction loop that holds the plugin's law a ContactRecorder if it has none (a scene saved before the
+	// recorder existed, whose ContactBookkeeper made the record after the loop).
+	void addMissingRecorders(Scene& scene)
+	{
+		for (const auto& engine : scene.engines) {
+			auto* loop = dynamic_cast<InteractionLoop*>(engine.get());
+			if (!loop) continue;
+			const auto& laws     = loop->lawDispatcher->functors;
+			const bool  withLaw  = std::any_of(laws.begin(), laws.end(), [](const shared_ptr<LawFunctor>& f) {
+                                return dynamic_cast<const Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(f.get());
+                        });
+			const bool  recorded = std::any_of(loop->callbacks.begin(), loop->callbacks.end(), [](const shared_ptr<IntrCallback>& c) {
+                                return dynamic_cast<const ContactRecorder*>(c.get());
+                        });
+			if (withLaw && !recorded) loop->callbacks.push_back(shared_ptr<IntrCallback>(new ContactRecorder));
+		}
+	}
+
+	// YADE's VTKRecorder: its 'stress' recorder ('all', its default, includes it) casts every contact's geometry to
+	// ScGeom, which SuperellipsoidGeom is not, and crashes. Refused before it meets a contact (its header needs VTK's, so
+	// its recorders are read through its Python attributes, once per recorder).
+	void refuseCrashingRecorders(const Scene& scene, std::set<const Engine*>& checked)
+	{
+		for (const auto& engine : scene.engines) {
+			if (!engine || engine->getClassName() != "VTKRecorder" || !checked.insert(engine.get()).second) continue;
+			bool readsStress = false;
+			{
+				gilLock                     lock;
+				const boost::python::object recorders = engine->pyDict()["recorders"];
+				for (long i = 0; i < boost::python::len(recorders); ++i) {
+					const std::string name = boost::python::extract<std::string>(recorders[i]);
+					readsStress            = readsStress || name == "stress" || name == "all";
+				}
+			}
+			if (readsStress)
+				throw std::runtime_error(
+				        "VTKRecorder: its 'stress' recorder (part of 'all', its default) reads every contact as YADE's ScGeom, which the "
+				        "plugin's SuperellipsoidGeom is not, and would crash; list its recorders without it (e.g. recorders=['spheres', "
+				        "'intr']), or use superellipsoid.export.VtkRecorder, which also writes super-ellipsoids");
+		}
+	}
+
 	// Whether the last interaction loop gave one thread too many of the laws' contacts in its first piece (their counts
 	// read and cleared).
 	bool firstPieceOverloaded(const std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>& laws, Real tolerance)
@@ -460,6 +507,11 @@ IntrCallback::FuncPtr ContactRecorder::stepInit()
 void ContactBookkeeper::action()
 {
 	functorErrors::rethrowRecorded(); // what the interaction loop's functors met
+	refuseCrashingRecorders(*scene, checkedVtkRecorders);
+	if (!recordersChecked) {
+		addMissingRecorders(*scene);
+		recordersChecked = true;
+	}
 	const auto laws       = superellipsoidLaws(*scene);
 	const bool overloaded = firstPieceOverloaded(laws, balanceTolerance); // every step: it clears the counts
 	// The order drifts over hundreds of steps, and a rearrangement touches every interaction: at most every 50 steps.
@@ -491,7 +543,7 @@ void ContactRecorder::recordContacts(PreviousContacts& record) const
 {
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;
-		const auto* phys = dynamic_cast<const SuperellipsoidSpringPhys*>(I->phys.get());
+		const auto* phys = dynamic_cast<const SuperellipsoidTwistPhys*>(I->phys.get());
 		if (!phys) continue;
 		const shared_ptr<Body>& b1 = Body::byId(I->getId1(), scene);
 		const shared_ptr<Body>& b2 = Body::byId(I->getId2(), scene);

@@ -10,6 +10,7 @@
 #include <pkg/dem/NewtonIntegrator.hpp>
 #include <array>
 #include <atomic>
+#include <set>
 #include <superellipsoid/math/ContactLaw.hpp>
 #include <superellipsoid/math/LoopBalance.hpp>
 #include <unordered_map>
@@ -25,8 +26,8 @@ public:
 		"Physics of a :yref:`SuperellipsoidGeom` contact: the parameters and the tangential history. "
 		":yref:`normalForce<NormPhys.normalForce>` and :yref:`shearForce<NormShearPhys.shearForce>` are the forces on body 2; "
 		":yref:`kn<NormPhys.kn>`, :yref:`ks<NormShearPhys.ks>` the current tangent stiffnesses. Contacts are made as "
-		":yref:`SuperellipsoidSpringPhys`, which adds the normal spring; a scene saved before it existed holds this class, "
-		"which the law replaces by a SuperellipsoidSpringPhys with the same values at its first step (its spring made from "
+		":yref:`SuperellipsoidTwistPhys`, which adds the normal and twisting springs; a scene saved before they existed holds this class, "
+		"which the law replaces by a SuperellipsoidTwistPhys with the same values at its first step (its spring made from "
 		"the geometry).",
 		((bool, linear, false, , "Linear spring-dashpot instead of Hertz-Mindlin."))
 		((Real, effectiveYoung, 0, , "Effective Young's modulus E* = 1/((1-nu1^2)/E1 + (1-nu2^2)/E2) [Pa] (Hertz-Mindlin)."))
@@ -52,9 +53,10 @@ public:
 	virtual ~SuperellipsoidSpringPhys() = default;
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(SuperellipsoidSpringPhys, SuperellipsoidPhys,
-		"Physics of a :yref:`SuperellipsoidGeom` contact, made by :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys`: "
 		":yref:`SuperellipsoidPhys` and the state of the energy-consistent normal spring and of the dashpots (see "
-		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin`).",
+		":yref:`Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin`). Contacts are made as "
+		":yref:`SuperellipsoidTwistPhys`; a scene saved before it existed holds this class, which the law replaces at its "
+		"first step (no twisting resistance for that contact).",
 		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, , "Contact durations over which elasticOverlap relaxes to the geometric overlap [-] (set by the Ip2)."))
 		((Real, elasticOverlap, 0, , "Overlap of the elastic normal spring [m] (history): advanced every step by the relative normal velocity at the contact point, so that the spring's energy changes by exactly the work of its force, and rescaled at the same stored energy when the stiffness changes; equal to the geometric overlap for spheres. <= 0: no elastic force."))
 		((Real, forceCoefficient, 0, , "Coefficient K of the normal spring F = K elasticOverlap^forceExponent [N/m^forceExponent] (Hertz: 4/3 E* sqrt(R*))."))
@@ -62,10 +64,6 @@ public:
 		((Real, stiffnessRadius, 0, , "The Hertz radius R* [m] from which forceCoefficient was made; a new radius from the geometry remakes the spring at the same stored energy."))
 		((Real, rollingStiffness, 0, , "Stiffness k_r of the rolling spring in the last step [N m/rad]."))
 		((Vector3r, rollingDampingMoment, Vector3r::Zero(), , "Dashpot part of the rolling resistance moment on body 2 in the last step [N m]."))
-		((Real, twistingModulus, 0, , "Shear modulus G_t = 1/(1/G1 + 1/G2) of the twisting resistance [Pa] (set by the Ip2; 0: none)."))
-		((Real, twistingMoment, 0, , "Spring part of the twisting moment on body 2, along the normal [N m] (history)."))
-		((Real, twistingStiffness, 0, , "Stiffness k_t of the twisting spring in the last step [N m/rad]."))
-		((Real, twistingDampingMoment, 0, , "Dashpot part of the twisting moment on body 2 in the last step, along the normal [N m]."))
 		((Real, age, 0, , "How long the contact has lasted [s].")),
 		createIndex();
 	);
@@ -73,6 +71,27 @@ public:
 	REGISTER_CLASS_INDEX(SuperellipsoidSpringPhys, SuperellipsoidPhys);
 };
 REGISTER_SERIALIZABLE(SuperellipsoidSpringPhys);
+
+// Each class keeps the saved layout of its version, so that scenes saved before a state existed still load.
+class SuperellipsoidTwistPhys : public SuperellipsoidSpringPhys {
+public:
+	virtual ~SuperellipsoidTwistPhys() = default;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(SuperellipsoidTwistPhys, SuperellipsoidSpringPhys,
+		"Physics of a :yref:`SuperellipsoidGeom` contact, made by :yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys`: "
+		":yref:`SuperellipsoidSpringPhys` and the state of the twisting resistance (see "
+		":yref:`Ip2_FrictMat_FrictMat_SuperellipsoidPhys.twistingResistance`).",
+		((Real, twistingModulus, 0, , "Shear modulus G_t = 1/(1/G1 + 1/G2) of the twisting resistance [Pa] (set by the Ip2; 0: none)."))
+		((Real, twistingMoment, 0, , "Spring part of the twisting moment on body 2, along the normal [N m] (history)."))
+		((Real, twistingStiffness, 0, , "Stiffness k_t of the twisting spring in the last step [N m/rad]."))
+		((Real, twistingDampingMoment, 0, , "Dashpot part of the twisting moment on body 2 in the last step, along the normal [N m]."))
+		,
+		createIndex();
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(SuperellipsoidTwistPhys, SuperellipsoidSpringPhys);
+};
+REGISTER_SERIALIZABLE(SuperellipsoidTwistPhys);
 
 class Ip2_FrictMat_FrictMat_SuperellipsoidPhys : public IPhysFunctor {
 public:
@@ -97,7 +116,7 @@ public:
 		((Real, shearStiffnessRatio, 0.5, , "ks/kn of the linear model [-]."))
 		((Real, rollingFriction, 0, , "Rolling resistance coefficient mu_r [-] (elastic-plastic spring-dashpot of Ai et al. 2011, model C: k_r = 2.25 k_n mu_r^2 R_r^2, |M| <= mu_r R_r F_n, the lever R_r being the Hertz radius R* bounded by the branches combined as radii, 1/R_r >= 1/|b1| + 1/|b2| (a body that does not move counts as flat): flat faces' R* would put the lever far beyond the bodies and make the rolling spring too stiff for the time step; spheres keep R*); 0 disables it."))
 		((Real, rollingDamping, sqmath::recommendedRollingDamping, , "Rolling dashpot ratio eta_r [-] of the rolling resistance (0.3 as recommended by Ai et al. 2011)."))
-		((bool, twistingResistance, false, , "Resist relative spin about the contact normal (a top spinning on a corner, a block pivoting on a face) as Coulomb friction over Hertz's contact area does (Lubkin 1951; Johnson 1985, sec. 7.4): a spring k_t = 16/3 G_t a^3 (G_t = 1/(1/G1 + 1/G2), a = sqrt(a b) of the contact ellipse) up to full slip at |M| = 3 pi/16 mu F_n a, with the shear dashpot's ratio while it sticks; no new material parameter. False (YADE's Hertz-Mindlin): spin about the normal is free."))
+		((bool, twistingResistance, true, Attr::noSave, "Resist relative spin about the contact normal (a top spinning on a corner, a block pivoting on a face) as Coulomb friction over Hertz's contact area does (Lubkin 1951; Johnson 1985, sec. 7.4): a spring k_t = 16/3 G_t a^3 (G_t = 1/(1/G1 + 1/G2), a = sqrt(a b) of the contact ellipse) up to full slip at |M| = 3 pi/16 mu F_n a, with the shear dashpot's ratio while it sticks; no new material parameter. False (YADE's Hertz-Mindlin): spin about the normal is free. Not saved (scenes saved before it existed still load): ``O.load`` restores the default, True; the contacts keep what they were made with."))
 		((Real, overlapRelaxation, sqmath::defaultOverlapRelaxation, Attr::noSave, "Once a super-ellipsoid contact has lasted two contact durations t_c = pi sqrt(m* / k_n), its elastic overlap (:yref:`SuperellipsoidPhys.elasticOverlap`) relaxes to the geometric overlap at the rate dt / (overlapRelaxation t_c) [-]: a collision keeps its energy, while a contact that lasts and whose Hertz radius keeps changing (a blocky particle rocking on its rounded edges) cannot drift away from the geometry; the energy this takes out of (or puts into) the springs is booked in O.energy as overlapRelaxation. <= 0: never (energy exact, the overlaps may drift apart). Not saved (scenes saved before it existed still load): ``O.load`` restores the default; the contacts keep the value they were made with."))
 		((shared_ptr<IPhysFunctor>, sphereFunctor, , , "Functor for contacts that are not :yref:`SuperellipsoidGeom` (e.g. :yref:`Ip2_FrictMat_FrictMat_MindlinPhys` with the same restitution for YADE's ScGeom functors); None (as in ``engines()``): such contacts are an error."))
 	);
@@ -242,14 +261,18 @@ public:
 	void action() override;
 
 private:
-	void interleaveInteractions();
-	long lastRebalanceIter { -1 };
-	// clang-format off
+	void                    interleaveInteractions();
+	long                    lastRebalanceIter { -1 };
+	bool                    recordersChecked { false }; // whether the interaction loops were given their ContactRecorder (old scenes)
+	std::set<const Engine*> checkedVtkRecorders;        // YADE VTKRecorders whose recorders were read
+	                                                    // clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(ContactBookkeeper, GlobalEngine,
 		"Runs after the :yref:`InteractionLoop` (``superellipsoid.engines()`` places it there): it reports, as a RuntimeError "
 		"from ``O.step()``/``O.run()``, the first error that the plugin's functors met inside the interaction loop (where an "
 		"exception would abort the process), and with more than one thread it keeps the interaction loop balanced (see "
-		"balanceTolerance). What the contacts need from each other is recorded by :yref:`ContactRecorder`.",
+		"balanceTolerance). It refuses YADE's :yref:`VTKRecorder` with its 'stress' recorder (or 'all', its default), which "
+		"would crash on the plugin's contacts. What the contacts need from each other is recorded by :yref:`ContactRecorder`; an interaction loop "
+		"that holds the plugin's law without one (a scene saved before it existed) is given one at the first step.",
 		((Real, balanceTolerance, 0.02, Attr::noSave, "With N > 1 threads, YADE's interaction loop (a guided OpenMP schedule) gives its first 1/N of the "
 		"interactions to one thread in one piece; the container keeps old interactions, mostly contacts, at its front and appends new, "
 		"mostly potential ones at its end, so that piece can hold far more than 1/N of the contacts while the other threads wait. When "
@@ -260,7 +283,7 @@ private:
 		"still load): ``O.load`` restores the default [-]."))
 		((long, rebalanced, 0, Attr::readonly | Attr::noSave, "How many times the interaction container was rearranged for balance (see balanceTolerance)."))
 	);
-	// clang-format on
+	                                                    // clang-format on
 };
 REGISTER_SERIALIZABLE(ContactBookkeeper);
 
