@@ -3,7 +3,7 @@
 # fails the tests (the scenario scripts packing.py, drum.py and hopper.py run in checkScenario*): the benchmarks
 # (benchmark.py: JSON with the models' figures, and under -j2 with --compare-threads the paired 1- and 2-thread
 # figures; bench_contacts.py: JSON with per-contact costs; bench_liggghts.py without LIGGGHTS: JSON with the plugin's
-# figures and the LIGGGHTS deck of the same bed), compare.py on two packing results (table and CSV),
+# figures and the LIGGGHTS deck of the same bed; bench_facets.py: JSON with a cone of facets against walls), compare.py on two packing results (table and CSV),
 # multisphere_table.py (the shape-error table), study.py (a smoke study through yade-batch: every job writes
 # result.json, compare.py --study tabulates them, a rerun finds nothing left to do).
 # Each runs in its own process. (jamming.py runs in checkScenarioJamming, bench_mpi.py in tests/mpi/checkMpiDomains.)
@@ -31,6 +31,7 @@ def _scriptsCheck():
 	                ['--sizes', '60', '--models', 'se,ms3,sph', '--settle-time', '0.02', '--pre-time', '0.0005', '--window', '0.0005', '--repeats', '1'],
 	        'bench_contacts.py': ['--particles', '40', '--indices', '2', '--steps', '5', '--repeats', '1', '--fresh-repeats', '1'],
 	        'bench_liggghts.py': ['--particles', '30', '--settle-time', '0.01', '--pre-steps', '5', '--steps', '20', '--repeats', '1'],
+	        'bench_facets.py': ['--particles', '30', '--settle-time', '0.02', '--pre-steps', '5', '--steps', '20', '--repeats', '1'],
 	        'liggghts_energy.py': ['--particles', '20', '--collisions', '1', '--drop-time', '0.05'],
 	}
 	for script, arguments in tiny.items():
