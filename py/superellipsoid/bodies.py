@@ -42,7 +42,22 @@ def _orientation(value):
 
 def _material(material):
 	"""The body material as ``yade.utils.sphere`` takes it: an id (-1: the last defined, or a new default FrictMat when
-	there is none), a label, a Material instance, or a callable returning one; TypeError otherwise."""
+	there is none), a label, a Material instance, or a callable returning one; TypeError otherwise. ValueError for a
+	material the contact law cannot serve: not a FrictMat, or a density that is not > 0."""
+	return _served(_resolvedMaterial(material))
+
+
+def _served(material):
+	if type(material).__name__ != 'FrictMat':
+		raise ValueError(
+		        "material: the contact law (Ip2_FrictMat_FrictMat_SuperellipsoidPhys) serves FrictMat only, got a %s" % type(material).__name__
+		)
+	if not (math.isfinite(material.density) and material.density > 0):
+		raise ValueError("material: density must be > 0 [kg/m^3] (the mass and the time step come from it), got %r" % material.density)
+	return material
+
+
+def _resolvedMaterial(material):
 	if isinstance(material, bool):
 		raise TypeError("material must be an id, a label, a Material or a callable, got %r" % (material,))
 	if isinstance(material, int):

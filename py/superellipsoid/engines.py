@@ -199,7 +199,7 @@ def _fallVelocity(bodies):
 	if gravity is None or gravity.norm() == 0:
 		return fastest
 	down = gravity.normalized()
-	heights = [b.state.pos.dot(down) for b in O.bodies if b]
+	heights = [b.state.pos.dot(down) for b in list(O.bodies) + list(bodies) if b]  # templates not in the scene too
 	return max(fastest, math.sqrt(2 * gravity.norm() * (max(heights) - min(heights))))
 
 
@@ -222,19 +222,29 @@ def criticalTimeStep(fraction=0.02, impactVelocity=None, bodies=None):
 	    suit settling runs where the rebound does not matter.
 	:param float impactVelocity: the fastest normal impact expected [m/s]; None: the largest of 1 m/s, the fastest
 	    body's speed and the speed of a fall through the scene's height (along gravity).
-	:raises ValueError: when there is no dynamic super-ellipsoid or sphere, or for a bad fraction or velocity.
+	:param bodies: the bodies to take instead of O.bodies; they need not be in the scene: template bodies
+	    (``superellipsoid(...)``, ``utils.sphere(...)`` not appended) give the time step of a scene still to be filled,
+	    e.g. by ``superellipsoid.pack.factory``.
+	:raises ValueError: when there is no dynamic super-ellipsoid or sphere, a body without mass, or for a bad fraction
+	    or velocity.
 	"""
 	if not (math.isfinite(fraction) and 0 < fraction <= 0.5):
 		raise ValueError("fraction must be in (0, 0.5], got %r" % (fraction,))
-	carriers = {}  # a clump's members share their clump
+	carriers = {}  # carrier body -> its surfaces: a clump's members share their clump; a body not in the scene (a
+	# template for a scene to be filled, id -1) carries itself
 	for b in (O.bodies if bodies is None else bodies):
 		if b and isinstance(b.shape, (Sphere, Superellipsoid)) and (b.dynamic or b.isClumpMember):
-			carriers.setdefault(b.clumpId if b.isClumpMember else b.id, []).append(b)
+			member = b.isClumpMember and b.clumpId >= 0
+			key = b.clumpId if member else b.id if b.id >= 0 else ('template', id(b))
+			carriers.setdefault(key, (O.bodies[b.clumpId] if member else b, []))[1].append(b)
 	if not carriers:
-		raise ValueError("criticalTimeStep: no dynamic super-ellipsoid or sphere in the scene")
-	velocity = _fallVelocity([O.bodies[i] for i in carriers]) if impactVelocity is None else float(impactVelocity)
+		raise ValueError("criticalTimeStep: no dynamic super-ellipsoid or sphere in the scene (or in bodies)")
+	for carrier, _ in carriers.values():
+		if not (math.isfinite(carrier.state.mass) and carrier.state.mass > 0):
+			raise ValueError("criticalTimeStep: body %d has mass %r: its material's density must be > 0" % (carrier.id, carrier.state.mass))
+	velocity = _fallVelocity([carrier for carrier, _ in carriers.values()]) if impactVelocity is None else float(impactVelocity)
 	if not (math.isfinite(velocity) and velocity > 0):
 		raise ValueError("impactVelocity must be > 0 [m/s], got %r" % (impactVelocity,))
 	law = _contactLaw()
-	durations = [_contactDuration(O.bodies[i], surfaces, velocity, law) for i, surfaces in carriers.items()]
+	durations = [_contactDuration(carrier, surfaces, velocity, law) for carrier, surfaces in carriers.values()]
 	return fraction * min(durations)

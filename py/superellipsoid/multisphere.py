@@ -167,8 +167,9 @@ def multisphere(center, halfLengths, nSpheres, orientation=(1, 0, 0, 0), materia
 	from yade import utils
 	from yade.minieigenHP import Matrix3, Quaternion, Vector3
 	from yade.wrapper import Omega, Superellipsoid
-	from .bodies import _orientation, _vector
+	from .bodies import _material, _orientation, _vector
 	center = _vector(center, 3, 'center')
+	material = _material(material)  # a density > 0 (YADE's clump asserts a positive mass), a FrictMat
 	orientation = _orientation(orientation)
 	halfLengths = checkedHalfLengths(halfLengths)
 	color = _vector(color, 3, 'color') if color is not None else Vector3(random.random(), random.random(), random.random())

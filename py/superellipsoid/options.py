@@ -132,7 +132,9 @@ def parseOptions(description, extra=(), defaults=None, argv=None):
 	   ``friction``, ``restitution``, ``rollingFriction``, ``twisting``, ``out``, ``vtkEvery`` and the extra ones), plus ``halfLengths`` (a, b, c) [m]
 	   (:func:`halfLengthsFor`). ms needs shapeIndex 2, so ``shapeIndex`` is the particle surface's index for both.
 
-	Under yade-batch (environment variable ``YADE_BATCH`` = table:line) the values come from the table row instead,
+	Under yade-batch (environment variable ``YADE_BATCH`` = table:line) the values come from the table row instead
+	(without an ``out`` column each job writes into ``DEFAULT_OUT/TABLE-LINE``, TABLE the table's name without its
+	extension),
 	through ``yade.utils.readParamsFromTable`` (columns named like the attributes, strings quoted, e.g. ``'ms'``;
 	``*`` keeps the default; unknown columns are refused); they are then checked by the same parser.
 	"""
@@ -170,6 +172,10 @@ def _tableArguments(parser, options):
 			arguments.append(flag)
 		elif value not in (None, 'None', False):
 			arguments += [flag, str(value)]
+	if '--out' not in arguments:  # one folder per job: the jobs of a table run side by side
+		table, _, line = os.environ['YADE_BATCH'].rpartition(':')
+		job = '%s-%s' % (os.path.splitext(os.path.basename(table))[0], line)
+		arguments += ['--out', os.path.join(parser.get_default('out'), job)]
 	return arguments
 
 

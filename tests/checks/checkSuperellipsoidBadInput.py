@@ -153,6 +153,23 @@ def _seBadInputCheck():
 	):
 		expectError("engines(%s=%r)" % (option, value), lambda: engines(**{option: value}), [option, needle])
 
+	# Materials the law cannot serve, and a density without which there is no mass (YADE's clump asserted a positive
+	# mass: the process aborted); criticalTimeStep() of a massless body (it returned 0.0) and of templates not in the
+	# scene (for a scene still to be filled).
+	from superellipsoid import criticalTimeStep, multisphere, superellipsoid
+	hl = (0.01, 0.005, 0.005)
+	for label, material, needle in (
+	        ('density 0', FrictMat(density=0), 'density'), ('density NaN', FrictMat(density=float('nan')), 'density'),
+	        ('ElastMat', ElastMat(density=1000), 'FrictMat'), ('CohFrictMat', CohFrictMat(density=1000),
+	                                                           'FrictMat'), ('base Material', Material(density=1000), 'FrictMat')
+	):
+		expectError("superellipsoid(material=%s)" % label, lambda: superellipsoid((0, 0, 0.1), hl, material=material), [needle])
+		expectError("multisphere(material=%s)" % label, lambda: multisphere((0, 0, 0.1), hl, 5, material=material), [needle])
+	template = superellipsoid((0, 0, 0.1), hl)
+	expected = criticalTimeStep(bodies=[template], impactVelocity=1.0)
+	massless = utils.sphere((0, 0.2, 0.1), 0.005, material=FrictMat(density=0))
+	expectError("criticalTimeStep() of a massless body", lambda: criticalTimeStep(bodies=[template, massless]), ['mass', 'density'])
+
 	# The scene holds only the valid body, with finite state, and steps without producing NaN.
 	O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Superellipsoid_Aabb()], verletDist=0), NewtonIntegrator(gravity=(0, 0, -9.81))]
 	O.dt = 1e-5
@@ -163,6 +180,10 @@ def _seBadInputCheck():
 		values = list(b.state.pos) + list(b.state.vel) + list(b.state.inertia) + [b.state.mass] + list(b.bound.min) + list(b.bound.max)
 		if not all(math.isfinite(v) for v in values):
 			failures.append("body %d has non-finite state or bound: %r" % (b.id, values))
+
+	inScene = O.bodies.append(template)  # after the checks of the scene's single body
+	if not (expected > 0 and abs(criticalTimeStep(bodies=[O.bodies[inScene]], impactVelocity=1.0) - expected) < 1e-12 * expected):
+		failures.append("criticalTimeStep of a template %r differs from the same body's in the scene" % expected)
 
 	print("checkSuperellipsoidBadInput: %d failure(s)" % len(failures))
 	check(not failures, "%d bad input(s) not handled:\n  " % len(failures) + "\n  ".join(failures))
