@@ -6,7 +6,7 @@ Run (a benchmark that prints figures; it checks nothing):
     yade -j1 -n -x scripts/bench_liggghts.py --liggghts PATH/TO/lmp [--particles 1000] [--steps 2000] [--repeats 3]
 
 LIGGGHTS-PUBLIC 3.8.0 is not a dependency of the plugin: build it yourself with its superquadric model
-(``-DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG`` in its Makefile, README, Performance). Without
+(``-DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG`` in its Makefile, docs/performance.md). Without
 ``--liggghts`` the script times the plugin alone and still writes the LIGGGHTS input deck of the same bed.
 
 Scene

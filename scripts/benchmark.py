@@ -25,7 +25,7 @@ the same alternation, named model@value).
    x (``--body-order sweep``, the default): the collider sweeps along x and creates the interactions in that order, so
    the interaction loop then reads bodies stored near each other; ``--body-order layers`` keeps the lattice's order
    (x fastest, then y, then z: consecutive interactions of a sweep then touch bodies a whole layer apart), which
-   cost super-ellipsoids 1.11x per step at 4 000 and 1.17x at 16 000 particles (README, Performance).
+   cost super-ellipsoids 1.11x per step at 4 000 and 1.17x at 16 000 particles (docs/performance.md).
 2. Flow: gravity is tilted by ``--tilt`` degrees (default 40) about x (numerical damping 0): the bed avalanches
    towards the y = W wall. ``--pre-time`` simulated seconds run untimed (the flow starts, warm starts and collider
    state are established), then ``--repeats`` timed windows of ``--window`` simulated seconds each; the models' windows

@@ -65,6 +65,7 @@ from yade.wrapper import FrictMat, PyRunner
 from superellipsoid import criticalTimeStep, engines, superellipsoid
 from superellipsoid.benchmarking import GRAVITY, machine
 from superellipsoid.measures import contactPairs, kineticEnergy, supportExtent
+from superellipsoid.testing import gasParticleShape, uniformRotation
 
 YOUNG, POISSON, DENSITY = 1e7, 0.3, 2500.0
 KINDS = ('spheres', 'ellipsoids', 'cubes', 'mixed')
@@ -293,28 +294,6 @@ def writeDeck(folder, name, lines):
 # gas
 
 
-def orientation(rng):
-	"""A uniformly random rotation (as checkContactEnergy draws it)."""
-	u1, u2, u3 = rng.random(), rng.random(), rng.random()
-	return Quaternion(
-	        math.sqrt(u1) * math.cos(2 * math.pi * u3),
-	        math.sqrt(1 - u1) * math.sin(2 * math.pi * u2),
-	        math.sqrt(1 - u1) * math.cos(2 * math.pi * u2),
-	        math.sqrt(u1) * math.sin(2 * math.pi * u3)
-	)
-
-
-def shapeOf(kind, rng, r=RADIUS):
-	"""Half-lengths and shape indices of a gas particle of this kind (as checkContactEnergy draws them)."""
-	if kind == 'spheres':
-		return (r, r, r), (2, 2)
-	indices = (rng.choice((2, 3, 4, 6)), rng.choice((2, 3, 4, 6))) if kind in ('cubes', 'mixed') else (2, 2)
-	if kind == 'cubes':
-		return (r, r, r), indices
-	aspect = rng.uniform(0.5, 3)
-	return (r * aspect**(2 / 3.0), r / aspect**(1 / 3.0), r / aspect**(1 / 3.0)), indices
-
-
 def gasScene(particles, side, withVelocities=True, swell=1.0):
 	"""A fresh periodic scene of the gas's particles (half-lengths times `swell`); returns their ids."""
 	O.resetThisScene()
@@ -336,7 +315,7 @@ def gasLayout(kind, options):
 	particles swollen by 2 % touch. Returns (particles, side, orientations drawn again)."""
 	rng = random.Random(options.seed)
 	n = options.particles
-	shapes = [shapeOf(kind, rng) for i in range(n)]
+	shapes = [gasParticleShape(kind, rng, RADIUS) for i in range(n)]
 	side = (sum(4 / 3.0 * math.pi * h[0] * h[1] * h[2] for h, s in shapes) / options.fraction)**(1 / 3.0)
 	m = int(math.ceil(n**(1 / 3.0)))
 	particles = []
@@ -347,7 +326,7 @@ def gasLayout(kind, options):
 		                'centre': centre,
 		                'half': half,
 		                'indices': indices,
-		                'ori': orientation(rng),
+		                'ori': uniformRotation(rng),
 		                'vel': (rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1))
 		        }
 		)
@@ -360,7 +339,7 @@ def gasLayout(kind, options):
 		if not touching:
 			return particles, side, redrawn
 		for i, j in touching:
-			particles[ids.index(j)]['ori'] = orientation(redraw)
+			particles[ids.index(j)]['ori'] = uniformRotation(redraw)
 			redrawn += 1
 	raise RuntimeError("%s gas: particles still touch after 200 redraws of their orientations (--fraction too high?)" % kind)
 

@@ -36,7 +36,7 @@ ASPECTS = (0.5, 0.67, 1.0, 1.5, 2.0, 3.0)
 SEEDS = (1, 2, 3)
 
 RELATIVE_COST = {'se': 1.0, 'ms1': 0.25, 'ms3': 0.5, 'ms5': 1.4, 'ms9': 5.3, 'ms17': 52.0}
-"""Cost per simulated second relative to the super-ellipsoid, measured on a flowing bed (README, Performance)."""
+"""Cost per simulated second relative to the super-ellipsoid, measured on a flowing bed (docs/performance.md)."""
 
 PRESETS = {
         'quick':

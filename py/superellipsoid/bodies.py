@@ -88,7 +88,7 @@ def superellipsoid(center, halfLengths, shapeIndices=(2, 2), orientation=Quatern
 	:param material: as in ``yade.utils.sphere``: id, label, Material instance or callable (-1: the last defined, or a default FrictMat).
 	:param bool fixed: block all degrees of freedom.
 	:param Vector3 color: normalized RGB; random if None (the ``color`` cell field of the scenarios' VTK snapshots).
-	:param bool wire: render as wireframe, kept for YADE's 3D view, which does not draw super-ellipsoids yet.
+	:param bool wire: drawn as a wireframe in YADE's 3D view (Gl1_Superellipsoid).
 	:param int mask: :yref:`Body.mask`.
 	:return: a :yref:`Body`, to be added with ``O.bodies.append``.
 

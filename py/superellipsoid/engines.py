@@ -217,7 +217,7 @@ def criticalTimeStep(fraction=0.02, impactVelocity=None, bodies=None):
 	that of the undamped impact (Hertz: 2.868 (m*^2 / (R* E*^2 v))^(1/5); spring: pi sqrt(m*/k)); damping lengthens it.
 
 	:param float fraction: fraction of the contact duration [-], in (0, 0.5]; the default 0.02 gives rebounds within
-	    1 % of those at a 20 times smaller step for super-ellipsoids, spheres and clumps of 3 to 17 spheres (README,
+	    1 % of those at a 20 times smaller step for super-ellipsoids, spheres and clumps of 3 to 17 spheres (docs/physics.md,
 	    time-step table; 0.03 missed it for 17-sphere clumps lying flat). Larger fractions (up to ~0.1) stay stable and
 	    suit settling runs where the rebound does not matter.
 	:param float impactVelocity: the fastest normal impact expected [m/s]; None: the largest of 1 m/s, the fastest

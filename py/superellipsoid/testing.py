@@ -4,6 +4,7 @@
 checkList.py) defines in the namespace of the checks, when it exists; otherwise an equivalent class of that name.
 """
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -265,3 +266,47 @@ def hertzEllipticalRadius(k1, k2):
 	e2 = 0.5 * (lo + hi)
 	a = math.sqrt((K - E) / (K * e2 * A))  # per sqrt(depth)
 	return (2 * math.pi / 3 * a / K / (4.0 / 3.0))**2
+
+
+def uniformRotation(rng):
+	"""A uniformly random rotation from a random.Random (Shoemake's subgroup algorithm), as a Quaternion."""
+	from yade.minieigenHP import Quaternion
+	u1, u2, u3 = rng.random(), rng.random(), rng.random()
+	return Quaternion(
+	        math.sqrt(u1) * math.cos(2 * math.pi * u3),
+	        math.sqrt(1 - u1) * math.sin(2 * math.pi * u2),
+	        math.sqrt(1 - u1) * math.cos(2 * math.pi * u2),
+	        math.sqrt(u1) * math.sin(2 * math.pi * u3)
+	)
+
+
+def meshComponents(cells):
+	"""The connected piece of each cell (a sequence of point indices) of a mesh, by union-find over shared points: the
+	piece's smallest point index, per cell."""
+	parent = {}
+
+	def root(v):
+		parent.setdefault(v, v)
+		while parent[v] != v:
+			parent[v] = parent[parent[v]]
+			v = parent[v]
+		return v
+
+	for cell in cells:
+		for v in cell[1:]:
+			a, b = root(cell[0]), root(v)
+			parent[max(a, b)] = min(a, b)
+	return [root(cell[0]) for cell in cells]
+
+
+def gasParticleShape(kind, rng, radius=0.005):
+	"""(half-lengths [m], shape indices) of a particle of the elastic gases of the energy checks: 'spheres' of radius;
+	'ellipsoids' of aspect 0.5-3 with that volume-equivalent radius; 'cubes' a = b = c = radius with s1, s2 from 2, 3,
+	4, 6; 'mixed' both at once (rng a random.Random)."""
+	if kind == 'spheres':
+		return (radius, radius, radius), (2, 2)
+	indices = (rng.choice((2, 3, 4, 6)), rng.choice((2, 3, 4, 6))) if kind in ('cubes', 'mixed') else (2, 2)
+	if kind == 'cubes':
+		return (radius, radius, radius), indices
+	aspect = rng.uniform(0.5, 3)
+	return (radius * aspect**(2 / 3.0), radius / aspect**(1 / 3.0), radius / aspect**(1 / 3.0)), indices

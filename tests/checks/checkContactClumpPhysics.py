@@ -7,7 +7,7 @@
 #     through the plugin's law (YADE's Mindlin sized each dashpot from the member's own mass) N = 3, 5 gave e = 0.60
 #     flat and 0.82 on end, N = 17 flat 0.43.
 # (b) each model at its own criticalTimeStep() rebounds within 1 % of its value at dt/20 (measured: 0.2 % to 0.9 %,
-#     the largest for N = 17 flat), printed as the README's time-step table; with restitution 1 no energy is gained
+#     the largest for N = 17 flat), printed as docs/physics.md's time-step table; with restitution 1 no energy is gained
 #     (KE after / KE before <= 1 + 1e-3); the linear law at its own criticalTimeStep() also (it used to give e = 25).
 # (c) a clump member against a Box face and against a Wall gets the same force (same Hertz radius, YADE's Box-Sphere
 #     functor halved it);

@@ -18,13 +18,13 @@
 #     (every sample within 2e-4 of the lowest energy before it: the integration noise of the elastic gases) and
 #     O.energy.total() stays within 1e-3 of the initial energy: what is lost is booked as friction and rolling
 #     dissipation.
-# Measured: binary collisions within 0.013 % (0.0007 % at dt/4); gases within 0.06 % (README, Energy). Before this law
+# Measured: binary collisions within 0.013 % (0.0007 % at dt/4); gases within 0.06 % (docs/physics.md, what the law conserves). Before this law
 # the binary collisions were off by up to +23 % / -14 %, the mixed gas by +25 %.
 import math
 
 O.reset()
 
-from superellipsoid.testing import check, slowCheck
+from superellipsoid.testing import check, gasParticleShape, slowCheck, uniformRotation
 
 
 def _seEnergyCheck():
@@ -35,15 +35,6 @@ def _seEnergyCheck():
 	from superellipsoid.measures import kineticEnergy
 
 	E, nu, rho = 1e7, 0.3, 2500.0
-
-	def orientation(rng):
-		u1, u2, u3 = rng.random(), rng.random(), rng.random()
-		return Quaternion(
-		        math.sqrt(u1) * math.cos(2 * math.pi * u3),
-		        math.sqrt(1 - u1) * math.sin(2 * math.pi * u2),
-		        math.sqrt(1 - u1) * math.cos(2 * math.pi * u2),
-		        math.sqrt(u1) * math.sin(2 * math.pi * u3)
-		)
 
 	def newScene(friction=0.0, rollingFriction=0.0):
 		O.reset()
@@ -63,7 +54,7 @@ def _seEnergyCheck():
 			aspect = math.exp(rng.uniform(-math.log(5), math.log(5)))
 			size = 0.004 * rng.uniform(0.7, 1.4)
 			half = (size * max(aspect, 1), size * rng.uniform(0.6, 1), size / min(aspect, 1))
-			shapes.append((half, (rng.uniform(2, 10), rng.uniform(2, 10)), orientation(rng)))
+			shapes.append((half, (rng.uniform(2, 10), rng.uniform(2, 10)), uniformRotation(rng)))
 		a = superellipsoid((0, 0, 0), shapes[0][0], shapes[0][1], orientation=shapes[0][2])
 		b = superellipsoid((0, 0, 0), shapes[1][0], shapes[1][1], orientation=shapes[1][2])
 		offset = Vector3(0, rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)) * min(min(shapes[0][0]), min(shapes[1][0]))
@@ -96,15 +87,6 @@ def _seEnergyCheck():
 	check(worstFine <= 0.5 * worst, "binary collision %d does not converge: %.4f %% at dt, %.4f %% at dt/4" % (worstCase, 100 * worst, 100 * worstFine))
 
 	# (b), (c)
-	def shapeOf(kind, rng, r=0.005):
-		if kind == 'spheres':
-			return (r, r, r), (2, 2)
-		indices = (rng.choice((2, 3, 4, 6)), rng.choice((2, 3, 4, 6))) if kind in ('cubes', 'mixed') else (2, 2)
-		if kind == 'cubes':
-			return (r, r, r), indices
-		aspect = rng.uniform(0.5, 3)
-		return (r * aspect**(2 / 3.0), r / aspect**(1 / 3.0), r / aspect**(1 / 3.0)), indices
-
 	def gas(kind, seed, dtFactor=1.0, friction=0.0, rollingFriction=0.0, collisions=25, n=150, fraction=0.1, total0=None):
 		"""Run a gas; return (energy change / initial, momentum change / sum m|v|, rotational share, O.energy's
 		dissipation / initial, largest growth of the mechanical energy over its running minimum / initial); `total0`, a
@@ -112,14 +94,14 @@ def _seEnergyCheck():
 		rng = random.Random(seed)
 		newScene(friction, rollingFriction)
 		O.periodic = True
-		shapes = [shapeOf(kind, rng) for i in range(n)]
+		shapes = [gasParticleShape(kind, rng) for i in range(n)]
 		side = (sum(4 / 3.0 * math.pi * h[0] * h[1] * h[2] for h, s in shapes) / fraction)**(1 / 3.0)
 		O.cell.hSize = Matrix3(side, 0, 0, 0, side, 0, 0, 0, side)
 		m = int(math.ceil(n**(1 / 3.0)))
 		ids = []
 		for i, (half, indices) in enumerate(shapes):
 			centre = ((i % m + 0.5) * side / m, ((i // m) % m + 0.5) * side / m, (i // (m * m) + 0.5) * side / m)
-			body = superellipsoid(centre, half, indices, orientation=orientation(rng))
+			body = superellipsoid(centre, half, indices, orientation=uniformRotation(rng))
 			body.state.vel = Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1))
 			ids.append(O.bodies.append(body))
 		O.dt = dtFactor * criticalTimeStep(impactVelocity=2 * max(O.bodies[i].state.vel.norm() for i in ids))

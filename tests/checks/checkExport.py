@@ -41,7 +41,7 @@ import numpy as np
 from yade.wrapper import Sphere, Superellipsoid
 
 from superellipsoid import engines, export, multisphere, superellipsoid
-from superellipsoid.testing import YadeCheckError, check, runYadeJson
+from superellipsoid.testing import YadeCheckError, check, meshComponents, runYadeJson
 
 TYPES = {'Float64': '<f8', 'Float32': '<f4', 'Int64': '<i8', 'Int32': '<i4', 'UInt8': 'u1', 'UInt64': '<u8'}
 PERIOD = 40
@@ -288,22 +288,9 @@ def surfaceCheck(path, ids, seBound, sphereBound):
 
 def components(triangles):
 	"""The triangles grouped into connected pieces (shared points)."""
-	parent = {}
-
-	def root(v):
-		parent.setdefault(v, v)
-		while parent[v] != v:
-			parent[v] = parent[parent[v]]
-			v = parent[v]
-		return v
-
-	for t in triangles:
-		for v in t[1:]:
-			a, b = root(t[0]), root(v)
-			parent[max(a, b)] = min(a, b)
 	pieces = collections.defaultdict(list)
-	for t in triangles:
-		pieces[root(t[0])].append(t)
+	for t, piece in zip(triangles, meshComponents(triangles)):
+		pieces[piece].append(t)
 	return list(pieces.values())
 
 

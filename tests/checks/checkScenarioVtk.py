@@ -23,7 +23,7 @@ import numpy as np
 
 from superellipsoid import multisphere, superellipsoid
 from superellipsoid.scenario import ResultWriter
-from superellipsoid.testing import check
+from superellipsoid.testing import check, meshComponents
 
 
 def _read(path):
@@ -70,7 +70,7 @@ def _vtkCheck():
 	writer = ResultWriter(tempfile.mkdtemp(prefix='checkScenarioVtk'), {})
 	points, polygons, cells = _readVtk(writer.snapshot([ellipsoid, blocky, clump]))
 	meshes = collections.defaultdict(list)  # connected meshes: one per super-ellipsoid, one per clump member
-	for polygon, particle, component in zip(polygons, cells['particle'], _components(polygons, len(points))):
+	for polygon, particle, component in zip(polygons, cells['particle'], meshComponents(polygons)):
 		meshes[(particle, component)].append(polygon)
 	print("checkScenarioVtk: %d points, %d polygons, %d meshes" % (len(points), len(polygons), len(meshes)))
 	check(len(meshes) == 2 + 5, "expected 7 closed meshes (2 super-ellipsoids, 5 members), got %d" % len(meshes))
@@ -104,23 +104,6 @@ def _vtkCheck():
 	        np.all(cells['kind'][first] == 0) and np.all(cells['kind'][cells['particle'] == clump] == 2),
 	        "kind field: %s, %s" % (cells['kind'][first][0], cells['kind'][cells['particle'] == clump][0])
 	)
-
-
-def _components(polygons, nPoints):
-	"""Connected component (smallest point index) of each polygon, by union-find over shared points."""
-	parent = list(range(nPoints))
-
-	def root(v):
-		while parent[v] != v:
-			parent[v] = parent[parent[v]]
-			v = parent[v]
-		return v
-
-	for p in polygons:
-		for v in p[1:]:
-			a, b = root(p[0]), root(v)
-			parent[max(a, b)] = min(a, b)
-	return [root(p[0]) for p in polygons]
 
 
 def _vtkReaderCheck():

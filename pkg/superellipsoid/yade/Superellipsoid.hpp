@@ -127,7 +127,7 @@ public:
 		"(two bodies would touch through two images, and YADE keeps one interaction per pair), "
 		"and reports there the errors its bound functors met.",
 		((Real, rotationMargin, 0.02, , "Rotation [rad] allowed between collider runs when the verlet stride is active (the bounds of super-ellipsoids carry that margin)."))
-		((Real, superellipsoidVerletDist, 0, , "Verlet distance [m] that replaces :yref:`verletDist<InsertionSortCollider.verletDist>` at the first run whose scene holds super-ellipsoids (negative: relative to the smallest half-length or sphere radius); 0 keeps verletDist. Consumed by that run (set to 0). A super-ellipsoid's potential pairs are more numerous (its box is looser) and costlier than a sphere's, so a tighter margin pays for it while clumps of spheres lose by it; :yref:`engines()<superellipsoid.engines>` sets -0.03 (README, Performance)."))
+		((Real, superellipsoidVerletDist, 0, , "Verlet distance [m] that replaces :yref:`verletDist<InsertionSortCollider.verletDist>` at the first run whose scene holds super-ellipsoids (negative: relative to the smallest half-length or sphere radius); 0 keeps verletDist. Consumed by that run (set to 0). A super-ellipsoid's potential pairs are more numerous (its box is looser) and costlier than a sphere's, so a tighter margin pays for it while clumps of spheres lose by it; :yref:`engines()<superellipsoid.engines>` sets -0.03 (docs/performance.md)."))
 	);
 	// clang-format on
 };
