@@ -101,17 +101,28 @@ def main():
 		ratios.append(windows['cone'][-1]['msPerStep'] / windows['walls'][-1]['msPerStep'])
 		figures = {kind: {key: median([w[key] for w in windows[kind]]) for key in ('msPerStep', 'potentialPairs', 'contacts')} for kind in windows}
 		result = {
-		        'benchmark': 'facets',
-		        'date': datetime.datetime.now().isoformat(timespec='seconds'),
-		        'machine': machine(),
-		        'command': ' '.join(sys.argv),
-		        'particles': options.particles,
-		        'facets': facets['cone'],
-		        'figures': figures,
-		        'windows': windows,
-		        'pairedRatios': ratios,
-		        'coneOverWalls': median(ratios),
-		        'target': 1.5
+		        'benchmark':
+		                'facets',
+		        'date':
+		                datetime.datetime.now().isoformat(timespec='seconds'),
+		        'machine':
+		                machine(),
+		        'command':
+		                ' '.join(['scripts/' + os.path.basename(sys.argv[0])] + [os.path.basename(a) if os.path.isabs(a) else a for a in sys.argv[1:]]),
+		        'particles':
+		                options.particles,
+		        'facets':
+		                facets['cone'],
+		        'figures':
+		                figures,
+		        'windows':
+		                windows,
+		        'pairedRatios':
+		                ratios,
+		        'coneOverWalls':
+		                median(ratios),
+		        'target':
+		                1.5
 		}
 		with open(path, 'w') as out:
 			json.dump(result, out, indent=1)
