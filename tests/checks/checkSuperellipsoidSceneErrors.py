@@ -9,8 +9,9 @@
 # (c) a contact of another geometry type (YADE's own ScGeom functor added by hand) without the Ip2's sphereFunctor;
 # (d) a coefficient of restitution outside (0, 1] given to the Ip2, at construction and when set later: ValueError;
 # (e) the Ip2 switched to the linear law without a stiffness after engines() made it;
-# (f) YADE's VTKRecorder with its 'stress' recorder ('all', its default): it reads every contact as YADE's ScGeom and
-#     crashed the process at its first contact; refused by ContactBookkeeper, and the recorders without it run;
+# (f) YADE's VTKRecorder with its 'stress' or 'intr' recorder ('all', its default): 'stress' reads every contact as
+#     YADE's ScGeom, 'intr' looks up one end of a contact only (a wall's contact read past its table): both crashed the
+#     process at the first contact; refused by ContactBookkeeper, and the 'spheres' recorder alone runs;
 # (g) a material the law cannot serve (ElastMat aborted YADE's physics dispatch; CohFrictMat ran as FrictMat, its
 #     cohesion ignored): refused by SuperellipsoidCollider, and the scene steps again with FrictMat.
 #   from the repository root: YADE_PREFIX=build/overlay PYTHONPATH=py yade -n -x tests/checks/checkSuperellipsoidSceneErrors.py
@@ -137,10 +138,13 @@ def _vtkRecorderStress():
 		_pile()
 		O.step()
 		check(any(I.isReal for I in O.interactions), "VTKRecorder: the pile has no contact to crash on")
-		O.engines = O.engines + [VTKRecorder(fileName=folder + '/vtk-', recorders=['all'], iterPeriod=1)]
-		_refusedByRun("'stress'", "VTKRecorder(recorders=['all'])")
-		O.engines = O.engines[:-1] + [VTKRecorder(fileName=folder + '/vtk-', recorders=['spheres', 'intr'], iterPeriod=1)]
-		_stepsAgain("VTKRecorder(recorders=['spheres', 'intr'])")
+		for recorders in (['all'], ['intr'], ['spheres', 'stress']):
+			O.engines = [e for e in O.engines if not isinstance(e, VTKRecorder)
+			            ] + [VTKRecorder(fileName=folder + '/vtk-', recorders=recorders, iterPeriod=1)]
+			_refusedByRun("VTKRecorder", "VTKRecorder(recorders=%s)" % recorders)
+		O.engines = [e for e in O.engines if not isinstance(e, VTKRecorder)
+		            ] + [VTKRecorder(fileName=folder + '/vtk-', recorders=['spheres'], iterPeriod=1)]
+		_stepsAgain("VTKRecorder(recorders=['spheres'])")
 	finally:
 		shutil.rmtree(folder, ignore_errors=True)
 

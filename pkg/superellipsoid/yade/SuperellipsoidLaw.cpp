@@ -451,27 +451,30 @@ namespace {
 		}
 	}
 
-	// YADE's VTKRecorder: its 'stress' recorder ('all', its default, includes it) casts every contact's geometry to
-	// ScGeom, which SuperellipsoidGeom is not, and crashes. Refused before it meets a contact (its header needs VTK's, so
-	// its recorders are read through its Python attributes, once per recorder).
+	// YADE's VTKRecorder crashes on the plugin's contacts: its 'stress' recorder casts every contact's geometry to
+	// ScGeom, which SuperellipsoidGeom is not, and its 'intr' recorder (2023.02a) looks up only one end of a contact among
+	// the spheres it wrote, so a contact with a wall, facet or super-ellipsoid reads past its table; 'all', its
+	// default, holds both. Refused before it meets a contact (its header needs VTK's, so its recorders are read through
+	// its Python attributes, once per recorder).
 	void refuseCrashingRecorders(const Scene& scene, std::set<const Engine*>& checked)
 	{
 		for (const auto& engine : scene.engines) {
 			if (!engine || engine->getClassName() != "VTKRecorder" || !checked.insert(engine.get()).second) continue;
-			bool readsStress = false;
+			bool crashes = false;
 			{
 				gilLock                     lock;
 				const boost::python::object recorders = engine->pyDict()["recorders"];
 				for (long i = 0; i < boost::python::len(recorders); ++i) {
 					const std::string name = boost::python::extract<std::string>(recorders[i]);
-					readsStress            = readsStress || name == "stress" || name == "all";
+					crashes                = crashes || name == "stress" || name == "intr" || name == "all";
 				}
 			}
-			if (readsStress)
+			if (crashes)
 				throw std::runtime_error(
-				        "VTKRecorder: its 'stress' recorder (part of 'all', its default) reads every contact as YADE's ScGeom, which the "
-				        "plugin's SuperellipsoidGeom is not, and would crash; list its recorders without it (e.g. recorders=['spheres', "
-				        "'intr']), or use superellipsoid.export.VtkRecorder, which also writes super-ellipsoids");
+				        "VTKRecorder: its 'stress' recorder reads every contact as YADE's ScGeom, which the plugin's SuperellipsoidGeom is "
+				        "not, and its 'intr' recorder misreads contacts with bodies it did not write (walls, facets, super-ellipsoids): "
+				        "both would crash ('all', its default, holds them); use superellipsoid.export.VtkRecorder, which writes "
+				        "super-ellipsoids and the contact network, or list VTKRecorder's recorders without them (e.g. ['spheres'])");
 		}
 	}
 

@@ -270,8 +270,8 @@ private:
 		"Runs after the :yref:`InteractionLoop` (``superellipsoid.engines()`` places it there): it reports, as a RuntimeError "
 		"from ``O.step()``/``O.run()``, the first error that the plugin's functors met inside the interaction loop (where an "
 		"exception would abort the process), and with more than one thread it keeps the interaction loop balanced (see "
-		"balanceTolerance). It refuses YADE's :yref:`VTKRecorder` with its 'stress' recorder (or 'all', its default), which "
-		"would crash on the plugin's contacts. What the contacts need from each other is recorded by :yref:`ContactRecorder`; an interaction loop "
+		"balanceTolerance). It refuses YADE's :yref:`VTKRecorder` with its 'stress' or 'intr' recorder (or 'all', its default), "
+		"which would crash on the plugin's contacts. What the contacts need from each other is recorded by :yref:`ContactRecorder`; an interaction loop "
 		"that holds the plugin's law without one (a scene saved before it existed) is given one at the first step.",
 		((Real, balanceTolerance, 0.02, Attr::noSave, "With N > 1 threads, YADE's interaction loop (a guided OpenMP schedule) gives its first 1/N of the "
 		"interactions to one thread in one piece; the container keeps old interactions, mostly contacts, at its front and appends new, "
