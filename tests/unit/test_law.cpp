@@ -72,6 +72,9 @@ TEST(Law, HertzMindlinStiffnessesMatchClosedForms)
 	EXPECT_NEAR(f.normalForce.z(), 4.0 / 3.0 * 5e6 * std::sqrt(0.02) * std::pow(1e-4, 1.5), 1e-12);
 	EXPECT_NEAR(f.normalStiffness, 2 * 5e6 * std::sqrt(0.02 * 1e-4), 1e-6);
 	EXPECT_NEAR(f.shearStiffness, 8 * 2e6 * std::sqrt(0.008 * 1e-4), 1e-6);
+	// the twisting spring's modulus: the two shear moduli G = E / (2 (1 + nu)) in series
+	EXPECT_NEAR(torsionalShear(1e7, 0.3, 1e7, 0.3), 0.5 * 1e7 / 2.6, 1e-9);
+	EXPECT_NEAR(torsionalShear(1e7, 0.25, 2e9, 0.3), 1 / (2.5 / 1e7 + 2.6 / 2e9), 1e-9);
 }
 
 TEST(Law, IntegratedCollisionGivesTheRequestedRestitution)

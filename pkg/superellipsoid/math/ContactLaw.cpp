@@ -41,6 +41,8 @@ double linearDampingRatio(double e)
 
 double effectiveYoung(double E1, double nu1, double E2, double nu2) { return 1.0 / ((1 - nu1 * nu1) / E1 + (1 - nu2 * nu2) / E2); }
 
+double torsionalShear(double E1, double nu1, double E2, double nu2) { return 1.0 / (2 * (1 + nu1) / E1 + 2 * (1 + nu2) / E2); }
+
 double effectiveShear(double E1, double nu1, double E2, double nu2)
 {
 	const double G1 = E1 / (2 * (1 + nu1)), G2 = E2 / (2 * (1 + nu2));

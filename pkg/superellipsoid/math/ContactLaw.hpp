@@ -21,6 +21,7 @@ double linearDampingRatio(double restitution);
 // Effective moduli of two elastic bodies (Young's moduli E [Pa], Poisson's ratios nu).
 double effectiveYoung(double young1, double poisson1, double young2, double poisson2); // 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
 double effectiveShear(double young1, double poisson1, double young2, double poisson2); // 1/G* = (2-nu1)/G1 + (2-nu2)/G2
+double torsionalShear(double young1, double poisson1, double young2, double poisson2); // 1/G_t = 1/G1 + 1/G2 (twisting)
 
 enum class NormalModel { hertzMindlin, linear };
 

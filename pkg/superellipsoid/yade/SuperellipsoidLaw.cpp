@@ -108,7 +108,7 @@ namespace {
 	// Whether ContactRecorder records the contact of these bodies (a clump member's or a facet's, body 1). Asked of
 	// every contact of a bed without clumps or facets: the class index costs a virtual call, a dynamic_cast across
 	// YADE's libraries compares type names.
-	bool isRecordedByBookkeeper(const Body& b1, const Body& b2)
+	bool isRecordedByRecorder(const Body& b1, const Body& b2)
 	{
 		return b1.isClumpMember() || b2.isClumpMember() || (b1.shape && b1.shape->getClassIndex() == Facet::getClassIndexStatic());
 	}
@@ -162,7 +162,7 @@ void Ip2_FrictMat_FrictMat_SuperellipsoidPhys::go(const shared_ptr<Material>& m1
 	phys->linear                 = linear;
 	phys->rollingFriction        = rollingFriction;
 	phys->rollingDamping         = rollingDamping;
-	if (twistingResistance) phys->twistingModulus = 1 / (2 * (1 + mat1.poisson) / mat1.young + 2 * (1 + mat2.poisson) / mat2.young);
+	if (twistingResistance) phys->twistingModulus = sqmath::torsionalShear(mat1.young, mat1.poisson, mat2.young, mat2.poisson);
 	phys->overlapRelaxation = overlapRelaxation;
 	if (linear) {
 		phys->linearNormalStiffness = normalStiffness;
@@ -200,9 +200,8 @@ namespace {
 		return p;
 	}
 
-	// The springs' state (tangential vectors rotated into the current contact plane).
-	// The springs' state; with `dashpots`, also the dashpots' forces of the previous step, which only the energy
-	// bookkeeping needs.
+	// The springs' state (tangential vectors rotated into the current contact plane); with `dashpots`, also the dashpots'
+	// forces of the previous step, which only the energy bookkeeping needs.
 	sqmath::ContactHistory historyOf(const SuperellipsoidTwistPhys& phys, const SuperellipsoidGeom& geom, bool dashpots)
 	{
 		sqmath::ContactHistory h;
@@ -283,7 +282,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	const shared_ptr<Body>& b1 = Body::byId(interaction->getId1(), scene);
 	const shared_ptr<Body>& b2 = Body::byId(interaction->getId2(), scene);
 	// Flag first: once set, the rest of the loop skips the shape test (a dynamic_cast per contact).
-	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByBookkeeper(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
+	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByRecorder(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
 
 	sqmath::ContactKinematics k;
 	k.depth                          = geom.penetrationDepth;
@@ -421,15 +420,19 @@ const PreviousContacts::FacetContact* PreviousContacts::coplanarFacetContact(Bod
 }
 
 namespace {
+	// The plugin's contact laws in an interaction loop, appended to `laws`.
+	void superellipsoidLawsOf(const InteractionLoop& loop, std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>& laws)
+	{
+		for (const auto& law : loop.lawDispatcher->functors)
+			if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get())) laws.push_back(ours);
+	}
+
 	// The plugin's contact laws in the scene's interaction loops.
 	std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*> superellipsoidLaws(const Scene& scene)
 	{
 		std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*> laws;
 		for (const auto& engine : scene.engines)
-			if (const auto* loop = dynamic_cast<const InteractionLoop*>(engine.get()))
-				for (const auto& law : loop->lawDispatcher->functors)
-					if (auto* ours = dynamic_cast<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(law.get()))
-						laws.push_back(ours);
+			if (const auto* loop = dynamic_cast<const InteractionLoop*>(engine.get())) superellipsoidLawsOf(*loop, laws);
 		return laws;
 	}
 
@@ -440,14 +443,12 @@ namespace {
 		for (const auto& engine : scene.engines) {
 			auto* loop = dynamic_cast<InteractionLoop*>(engine.get());
 			if (!loop) continue;
-			const auto& laws     = loop->lawDispatcher->functors;
-			const bool  withLaw  = std::any_of(laws.begin(), laws.end(), [](const shared_ptr<LawFunctor>& f) {
-                                return dynamic_cast<const Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>(f.get());
-                        });
-			const bool  recorded = std::any_of(loop->callbacks.begin(), loop->callbacks.end(), [](const shared_ptr<IntrCallback>& c) {
-                                return dynamic_cast<const ContactRecorder*>(c.get());
-                        });
-			if (withLaw && !recorded) loop->callbacks.push_back(shared_ptr<IntrCallback>(new ContactRecorder));
+			std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*> laws;
+			superellipsoidLawsOf(*loop, laws);
+			const bool recorded = std::any_of(loop->callbacks.begin(), loop->callbacks.end(), [](const shared_ptr<IntrCallback>& c) {
+				return dynamic_cast<const ContactRecorder*>(c.get());
+			});
+			if (!laws.empty() && !recorded) loop->callbacks.push_back(shared_ptr<IntrCallback>(new ContactRecorder));
 		}
 	}
 
