@@ -8,8 +8,10 @@
 # the smallest half-length must be a real interaction of the strided scene, with the same depth to within the Newton
 # tolerance (both solve to 1e-6 of the size, from different warm starts). The strided collider must really skip steps
 # and rerun after rotations. Negative control: YADE's own InsertionSortCollider with the same verlet distance (it
-# watches translations only) misses contacts in the same run. Also: the verlet distance engines() resolves for a
-# scene of spheres (0.1 of the radius) and for an explicit value (applied to super-ellipsoids as given).
+# watches translations only) misses contacts in the same run. The same in a box of facets (geom.facetBox), whose
+# functors set aside the potential pairs they prove apart for the rest of the stride (the collider's next run wakes
+# them): no contact missed there either. Also: the verlet distance engines() resolves for a scene of spheres (0.1 of
+# the radius) and for an explicit value (applied to super-ellipsoids as given).
 O.reset()
 
 from superellipsoid.devtools.testing import check
@@ -17,7 +19,7 @@ from superellipsoid.devtools.testing import check
 
 def _strideCheck():
 	import random
-	from yade import utils
+	from yade import geom, utils
 	from superellipsoid import superellipsoid, engines, criticalTimeStep
 
 	smallest = 0.01
@@ -25,11 +27,14 @@ def _strideCheck():
 	def material():
 		return O.materials.append(FrictMat(young=1e7, poisson=0.3, density=2500, frictionAngle=0.5))
 
-	def build(engineList):
+	def build(engineList, container):
 		rng = random.Random(3)
 		mat = material()
-		for axis, pos, sense in ((0, -0.14, 1), (0, 0.14, -1), (1, -0.06, 1), (1, 0.06, -1), (2, -0.06, 1), (2, 0.06, -1)):
-			O.bodies.append(utils.wall(pos, axis=axis, sense=sense, material=mat))
+		if container == 'facets':
+			O.bodies.append(geom.facetBox((0, 0, 0), (0.14, 0.06, 0.06), material=mat))
+		else:
+			for axis, pos, sense in ((0, -0.14, 1), (0, 0.14, -1), (1, -0.06, 1), (1, 0.06, -1), (2, -0.06, 1), (2, 0.06, -1)):
+				O.bodies.append(utils.wall(pos, axis=axis, sense=sense, material=mat))
 		ids = []
 		for i in range(4):
 			for j in range(4):
@@ -50,17 +55,17 @@ def _strideCheck():
 	def contacts():
 		return {(min(I.id1, I.id2), max(I.id1, I.id2)): I.geom.penetrationDepth for I in O.interactions if I.isReal}
 
-	def run(collider):
+	def run(collider, container='walls'):
 		"""Returns (missed contacts, contacts compared, max depth difference / smallest, collider runs, steps, verletDist)."""
 		O.switchToScene(0)
 		O.resetThisScene()
 		engineList = engines(gravity=(0, 0, 0), restitution=0.9)
 		if collider is not None:
 			engineList[1] = collider
-		ids = build(engineList)
+		ids = build(engineList, container)
 		exactScene = O.addScene()
 		O.switchToScene(exactScene)
-		build(engines(gravity=(0, 0, 0), restitution=0.9, verletDist=0)[:4])  # contacts only: no integrator
+		build(engines(gravity=(0, 0, 0), restitution=0.9, verletDist=0)[:4], container)  # contacts only: no integrator
 		missed, compared, worst, steps = 0, 0, 0.0, 3000
 		for step in range(steps):
 			O.switchToScene(0)
@@ -92,6 +97,16 @@ def _strideCheck():
 	print(
 	        "checkColliderStride: %d steps, %d contacts compared with an every-step collider: %d missed, depth within %.2g of the "
 	        "smallest half-length; collider ran %d times (verletDist %.3g m, rotationMargin 0.02)" % (steps, compared, missed, worst, runs, verlet)
+	)
+
+	missed, compared, worst, runs, steps, _ = run(None, 'facets')
+	check(compared > 200, "too few contacts to compare in the box of facets (%d)" % compared)
+	check(missed == 0, "in a box of facets the strided collider missed %d of %d contacts" % (missed, compared))
+	check(worst < 1e-5, "in a box of facets depth differs by %.3g of the smallest half-length" % worst)
+	check(10 < runs < steps / 2, "in a box of facets the strided collider ran %d times in %d steps" % (runs, steps))
+	print(
+	        "checkColliderStride: in a box of facets, %d contacts compared: %d missed, depth within %.2g of the smallest half-length; "
+	        "collider ran %d times" % (compared, missed, worst, runs)
 	)
 
 	plainMissed, plainCompared, _, plainRuns, _, _ = run(

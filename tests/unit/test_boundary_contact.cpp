@@ -412,36 +412,146 @@ TEST(Box, RandomPosesIncludingInsideStayFinite)
 
 // ------------------------------------------------------------------ triangle separation (the facets' cheap rejection)
 
-// Random blocky and elongated particles near random triangles: where separatedFromTriangle says so, no point of the
-// triangle (sampled on a fine barycentric grid, vertices and edges included) is inside the particle and the contact
-// solver finds no overlap; it says so for most pairs that are clearly apart (88-92 % of them over the seeds 1-5 and 17:
-// at least 80 % asked), and never for an overlapping pair.
-TEST(Triangle, SeparationTestIsExactWhereItRejects)
+namespace {
+// A random blocky or elongated particle at the origin and a random triangle near it (within a few half-lengths).
+struct ParticleNearTriangle {
+	ShapeParams s;
+	Pose        p;
+	Vec3        v0, v1, v2;
+};
+ParticleNearTriangle particleNearTriangle(std::mt19937& rng)
+{
+	const ShapeParams s  = shape(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 2, 10), uniform(rng, 2, 10));
+	const double      r  = s.halfLengths.maxCoeff();
+	const Vec3        v0 = randomUnit(rng) * uniform(rng, 0.2, 1.5) * r * 1.2;
+	return {
+		s, pose(Vec3::Zero(), randomRotation(rng)), v0, v0 + randomUnit(rng) * uniform(rng, 0.3, 3) * r, v0 + randomUnit(rng) * uniform(rng, 0.3, 3) * r
+	};
+}
+
+// The smallest inside-outside value of the particle over the triangle, sampled on a barycentric grid (vertices and
+// edges included): > 0 when no sampled point is inside.
+double smallestPsiOnTriangle(const ShapeParams& s, const Pose& p, const Vec3& v0, const Vec3& v1, const Vec3& v2)
+{
+	double    smallest = std::numeric_limits<double>::infinity();
+	const int n        = 120;
+	for (int i = 0; i <= n; ++i)
+		for (int j = 0; i + j <= n; ++j)
+			smallest = std::min(smallest, psiAt(s, p, v0 + (double(i) / n) * (v1 - v0) + (double(j) / n) * (v2 - v0)));
+	return smallest;
+}
+
+// The farthest a point within boundingRadius of the centre moved from one pose to the other: the centre's
+// displacement plus the chord of the turn, 2 R sin(angle / 2).
+double largestDisplacement(const Pose& from, const Pose& to, double boundingRadius)
+{
+	const double cosHalfTurn = std::min(1.0, std::abs(from.orientation.coeffs().dot(to.orientation.coeffs())));
+	return (to.position - from.position).norm() + 2 * boundingRadius * std::sqrt(1 - cosHalfTurn * cosHalfTurn);
+}
+
+// The triangle's point nearest x, from a fine barycentric grid (independent of the library's region tests).
+Vec3 closestOnTriangleByBruteForce(const Vec3& x, const Vec3& v0, const Vec3& v1, const Vec3& v2)
+{
+	Vec3      best = v0;
+	const int n    = 400;
+	for (int i = 0; i <= n; ++i)
+		for (int j = 0; i + j <= n; ++j) {
+			const Vec3 y = v0 + (double(i) / n) * (v1 - v0) + (double(j) / n) * (v2 - v0);
+			if ((y - x).squaredNorm() < (best - x).squaredNorm()) best = y;
+		}
+	return best;
+}
+}
+
+// Where triangleClearance is positive no point of the triangle is inside the particle and the contact solver finds no
+// overlap; it is positive for most pairs that are clearly apart (88-92 % of them over the seeds 1-5 and 17: at least
+// 80 % asked), and never for an overlapping pair.
+TEST(Triangle, ClearanceIsExactWhereItRejects)
 {
 	std::mt19937 rng(17);
 	int          rejected = 0, apart = 0;
 	for (int k = 0; k < 400; ++k) {
-		const ShapeParams s  = shape(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 2, 10), uniform(rng, 2, 10));
-		const Pose        p  = pose(Vec3::Zero(), randomRotation(rng));
-		const double      r  = s.halfLengths.maxCoeff();
-		const Vec3        v0 = randomUnit(rng) * uniform(rng, 0.2, 1.5) * r * 1.2, v1 = v0 + randomUnit(rng) * uniform(rng, 0.3, 3) * r,
-		           v2        = v0 + randomUnit(rng) * uniform(rng, 0.3, 3) * r;
-		double    minimumPsi = std::numeric_limits<double>::infinity();
-		const int n          = 120;
-		for (int i = 0; i <= n; ++i)
-			for (int j = 0; i + j <= n; ++j)
-				minimumPsi = std::min(minimumPsi, psiAt(s, p, v0 + (double(i) / n) * (v1 - v0) + (double(j) / n) * (v2 - v0)));
-		const bool         separated = separatedFromTriangle(s, boundingRadius(s), p, v0, v1, v2);
-		const ContactPoint c         = superellipsoidTriangle(s, p, v0, v1, v2);
+		const auto [s, p, v0, v1, v2] = particleNearTriangle(rng);
+		const double       smallest   = smallestPsiOnTriangle(s, p, v0, v1, v2);
+		const bool         separated  = triangleClearance(s, boundingRadius(s), p, v0, v1, v2) > 0;
+		const ContactPoint c          = superellipsoidTriangle(s, p, v0, v1, v2);
 		if (separated) {
 			++rejected;
-			EXPECT_GT(minimumPsi, 0) << "case " << k << ": a triangle point inside a particle said to be apart";
+			EXPECT_GT(smallest, 0) << "case " << k << ": a triangle point inside a particle said to be apart";
 			EXPECT_FALSE(c.overlapping) << "case " << k;
 		}
 		if (c.overlapping) EXPECT_FALSE(separated) << "case " << k;
-		apart += minimumPsi > 0.1; // the sampled triangle clearly outside: gauge > 1.05
+		apart += smallest > 0.1; // the sampled triangle clearly outside: gauge > 1.05
 	}
 	EXPECT_GT(apart, 100);
-	std::printf("separatedFromTriangle: %d rejected of %d clearly apart\n", rejected, apart);
+	std::printf("triangleClearance: %d rejected of %d clearly apart\n", rejected, apart);
 	EXPECT_GT(rejected, 0.8 * apart) << rejected << " rejected of " << apart << " clearly apart";
+}
+
+// The clearance is a distance the particle may travel: moved and turned so that its largestDisplacement is 0.98 of the
+// clearance (the translation straight at the triangle's nearest point, the worst direction, and a random turn), it
+// still misses the triangle; moved 1.5 times the clearance that way (and not turned) it reaches the triangle in some
+// cases (the bound is tight where the nearest point is a face point and the support value exact).
+TEST(Triangle, ClearanceBoundsTheTravelThatKeepsItApart)
+{
+	std::mt19937 rng(23);
+	int          tested = 0, reachedBeyond = 0;
+	for (int k = 0; k < 600 && tested < 150; ++k) {
+		const auto [s, p, v0, v1, v2] = particleNearTriangle(rng);
+		const double R                = boundingRadius(s);
+		const double clearance        = triangleClearance(s, R, p, v0, v1, v2);
+		if (!(clearance > 0)) continue;
+		++tested;
+		const Vec3   toTriangle = (closestOnTriangleByBruteForce(p.position, v0, v1, v2) - p.position).normalized();
+		const double share      = uniform(rng, 0, 1); // of the allowed travel taken by the translation
+		const double chord      = (1 - share) * 0.98 * clearance;
+		const Quat   turn(Eigen::AngleAxisd(2 * std::asin(std::min(1.0, chord / (2 * R))), randomUnit(rng)));
+		const Pose   moved = pose(p.position + share * 0.98 * clearance * toTriangle, turn * p.orientation);
+		EXPECT_NEAR(largestDisplacement(p, moved, R), 0.98 * clearance, 1e-9 * R) << "case " << k;
+		EXPECT_GT(smallestPsiOnTriangle(s, moved, v0, v1, v2), 0) << "case " << k << ": moved within its clearance, it reaches the triangle";
+		reachedBeyond += smallestPsiOnTriangle(s, pose(p.position + 1.5 * clearance * toTriangle, p.orientation), v0, v1, v2) <= 0;
+	}
+	EXPECT_GE(tested, 100);
+	EXPECT_GT(reachedBeyond, 0) << "the clearance is never tight: of " << tested;
+}
+
+// Poses within one collider stride (centres within the sweep length of the reference along each axis, orientations
+// within the rotation margin of the reference, drawn at the limits as often as inside them): the surface points of a
+// random particle moved from one pose to another, sampled, never move farther than strideTravel of the first, which the
+// largest displacement reaches within 2 % at the limits; a sphere's surface (no turn counted: it turns onto itself)
+// likewise.
+TEST(Triangle, StrideTravelBoundsTheMotionWithinAStride)
+{
+	std::mt19937 rng(29);
+	double       closest = 0;
+	for (int k = 0; k < 300; ++k) {
+		const bool        sphere = k % 3 == 0;
+		const double      r      = uniform(rng, 0.2, 1);
+		const ShapeParams s
+		        = sphere ? shape(r, r, r, 2, 2) : shape(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), r, uniform(rng, 2, 10), uniform(rng, 2, 10));
+		const double sweep = uniform(rng, 0, 0.1), margin = uniform(rng, 0, 0.3);
+		const Vec3   refPosition = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+		const Quat   ref         = randomRotation(rng);
+		const bool   atLimit     = k % 2 == 0;
+		const auto   within      = [&](double sign, double& displaced, double& turned) {
+                        const Vec3 offset = sweep
+                                * (atLimit ? Vec3(0.999999 * sign * Vec3(1, -1, 1)) : Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)));
+                        turned    = atLimit ? margin : uniform(rng, 0, margin);
+                        displaced = offset.norm();
+                        return pose(refPosition + offset, Quat(Eigen::AngleAxisd(sign * turned, atLimit ? Vec3::UnitZ() : randomUnit(rng))) * ref);
+		};
+		double       displaced, turned, unused1, unused2;
+		const Pose   from = within(1, displaced, turned), to = within(-1, unused1, unused2);
+		const double R        = boundingRadius(s);
+		const double bound    = strideTravel(displaced, sweep, sphere ? 0 : turned, sphere ? 0 : margin, R);
+		double       farthest = (to.position - from.position).norm(); // a sphere's surface, whatever it turns
+		for (int i = 0; i < 400 && !sphere; ++i) {
+			const Vec3 local = surfacePoint(s, uniform(rng, -M_PI / 2, M_PI / 2), uniform(rng, -M_PI, M_PI));
+			farthest         = std::max(farthest, (to.position + to.orientation * local - from.position - from.orientation * local).norm());
+		}
+		EXPECT_LE(farthest, bound * (1 + 1e-12)) << "case " << k;
+		if (!sphere) EXPECT_LE(largestDisplacement(from, to, R), bound * (1 + 1e-12)) << "case " << k;
+		if (atLimit && !sphere) closest = std::max(closest, largestDisplacement(from, to, R) / bound);
+	}
+	EXPECT_GT(closest, 0.98) << "strideTravel is never approached";
 }

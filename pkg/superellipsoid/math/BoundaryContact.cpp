@@ -215,14 +215,18 @@ namespace {
 	}
 }
 
-bool separatedFromTriangle(const ShapeParams& s, double boundingRadius, const Pose& p, const Vec3& v0, const Vec3& v1, const Vec3& v2)
+double triangleClearance(const ShapeParams& s, double boundingRadius, const Pose& p, const Vec3& v0, const Vec3& v1, const Vec3& v2)
 {
-	const Vec3   gap       = p.position - nearestTrianglePoint(p.position, v0, v1, v2);
-	const double distance2 = gap.squaredNorm();
-	if (distance2 > boundingRadius * boundingRadius) return true; // beyond the enclosing sphere: no support value needed
-	const double distance = std::sqrt(distance2);
-	if (!(distance > 0)) return false;
-	return supportValue(s, p.orientation.conjugate() * (-gap / distance)) < distance;
+	const Vec3   gap      = p.position - nearestTrianglePoint(p.position, v0, v1, v2);
+	const double distance = gap.norm();
+	if (distance > boundingRadius) return distance - boundingRadius; // beyond the enclosing sphere: no support value needed
+	if (!(distance > 0)) return 0;
+	return distance - supportValue(s, p.orientation.conjugate() * (-gap / distance));
+}
+
+double strideTravel(double displaced, double sweepLength, double turned, double rotationMargin, double boundingRadius)
+{
+	return displaced + std::sqrt(3.0) * sweepLength + 2 * boundingRadius * std::sin(0.5 * std::min(turned + rotationMargin, M_PI));
 }
 
 ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& boxCentre, const Quat& boxOrientation, const Vec3& boxHalfExtents)

@@ -180,7 +180,7 @@ namespace {
 		Vector3r   normal;
 	};
 
-	// The table of CoplanarFacetEdges for the scene's facets.
+	// The coplanar-edge table of FacetColliderInfo for the scene's facets.
 	std::vector<unsigned char> findCoplanarFacetEdges(const Scene& scene)
 	{
 		std::vector<unsigned char>                masks(scene.bodies->size(), 0);
@@ -237,6 +237,7 @@ void SuperellipsoidCollider::action()
 	shareWithFunctors();
 	InsertionSortCollider::action();
 	functorErrors::rethrowRecorded();
+	wakeSetAsidePairs();
 	rotatingBodies.clear();
 	for (const auto& b : *scene->bodies)
 		if (b && b->bound && dynamic_cast<const Superellipsoid*>(b->shape.get())) rotatingBodies.push_back(b->id);
@@ -280,10 +281,11 @@ void SuperellipsoidCollider::refuseInvalidScene() const
 }
 
 // The bound functors get the rotation margin and the per-body orientation record, the facet contact functors the table of
-// coplanar facet edges (set here, serially, before the parallel loops that read them).
+// coplanar facet edges and the stride (set here, serially, before the parallel loops that read them).
 void SuperellipsoidCollider::shareWithFunctors()
 {
-	const Real margin = verletDist > 0 ? rotationMargin : 0; // without stride the collider runs every step
+	const bool stride = verletDist > 0 && !scene->isPeriodic; // without stride the collider runs every step
+	const Real margin = verletDist > 0 ? rotationMargin : 0;
 	for (const auto& f : boundDispatcher->functors)
 		if (auto* bo1 = dynamic_cast<Bo1_Superellipsoid_Aabb*>(f.get())) {
 			bo1->rotationMargin    = margin;
@@ -292,7 +294,20 @@ void SuperellipsoidCollider::shareWithFunctors()
 	for (const auto& e : scene->engines)
 		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get()))
 			for (const auto& f : loop->geomDispatcher->functors)
-				if (auto* facetFunctor = dynamic_cast<CoplanarFacetEdges*>(f.get())) facetFunctor->table = coplanarEdges;
+				if (auto* facetFunctor = dynamic_cast<FacetColliderInfo*>(f.get())) {
+					facetFunctor->table             = coplanarEdges;
+					facetFunctor->strideWakesPairs  = stride;
+					facetFunctor->strideRotation    = margin;
+					facetFunctor->boundOrientations = &boundOrientations;
+				}
+}
+
+// The potential pairs a facet functor set aside until this run (FacetColliderInfo) are looked at again; a pair whose
+// shapes have no functor keeps its mark (it has no functor in its cache).
+void SuperellipsoidCollider::wakeSetAsidePairs() const
+{
+	for (const auto& I : *scene->interactions)
+		if (!I->functorCache.geomExists && I->functorCache.geom) I->functorCache.geomExists = true;
 }
 
 bool SuperellipsoidCollider::isActivated()

@@ -89,13 +89,20 @@ public:
 };
 REGISTER_SERIALIZABLE(Bo1_Superellipsoid_Aabb);
 
-// Per body id, the bit mask of a facet's edges shared with a coplanar facet (bit i: edge from vertex i to vertex i+1),
-// given by SuperellipsoidCollider to the facet contact functors, which let only one facet carry a flat contact across such
-// an edge.
-class CoplanarFacetEdges {
+// What SuperellipsoidCollider tells the facet contact functors at each run.
+// - Per body id, the bit mask of a facet's edges shared with a coplanar facet (bit i: edge from vertex i to vertex i+1):
+//   only one facet carries a flat contact across such an edge.
+// - Its stride: while it is active, no body's centre moves farther than its bound's sweep length along any axis, nor
+//   does a super-ellipsoid turn by more than rotationMargin, between two runs; a potential pair whose clearance exceeds
+//   that travel stays apart until the next run, so a functor may set it aside (functorCache.geomExists false: the
+//   interaction loop skips it) and the collider sets every such pair back at its next run.
+class FacetColliderInfo {
 public:
 	unsigned                                     edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
 	shared_ptr<const std::vector<unsigned char>> table;
+	bool                                         strideWakesPairs { false };    // the collider sets aside pairs back at each run
+	Real                                         strideRotation { 0 };          // rotationMargin of that stride [rad]
+	const std::vector<Quaternionr>*              boundOrientations { nullptr }; // per body id, the orientation its bound was made for
 };
 
 class SuperellipsoidCollider : public InsertionSortCollider {
@@ -106,6 +113,7 @@ public:
 private:
 	void                                         refuseInvalidScene() const;
 	void                                         shareWithFunctors();
+	void                                         wakeSetAsidePairs() const;
 	shared_ptr<const std::vector<unsigned char>> coplanarEdges; // found again whenever the set of facet bodies changes
 	size_t                                       facetsOfTable { 0 };
 	std::vector<Quaternionr>                     boundOrientations;

@@ -373,9 +373,8 @@ namespace {
 		return true;
 	}
 
-	// Contacts of a boundary (body 1, state s1) with a particle at `pose` (body 2); `coplanarEdges`: the facet's edges
-	// shared with a coplanar facet (facets only).
-	sqmath::ContactPoint contactWith(const Wall& wall, const State& s1, const Particle& particle, const sqmath::Pose& pose, unsigned)
+	// Contacts of a wall or box (body 1, state s1) with a particle at `pose` (body 2).
+	sqmath::ContactPoint contactWith(const Wall& wall, const State& s1, const Particle& particle, const sqmath::Pose& pose)
 	{
 		const int    axis  = wall.axis;
 		const Real   side  = wall.sense != 0 ? Real(wall.sense) : (pose.position[axis] >= s1.pos[axis] ? 1. : -1.);
@@ -384,45 +383,71 @@ namespace {
 		return sqmath::superellipsoidPlane(particle.params, pose, toMath(s1.pos), plane);
 	}
 
-	// A facet's vertex k in the global frame.
-	sqmath::Vec3 vertexOf(const Facet& facet, const State& s1, int k) { return toMath(s1.pos) + toMath(s1.ori) * toMath(facet.vertices[k]); }
-
-	sqmath::ContactPoint contactWith(const Facet& facet, const State& s1, const Particle& particle, const sqmath::Pose& pose, unsigned coplanarEdges)
-	{
-		return sqmath::superellipsoidTriangle(
-		        particle.params, pose, vertexOf(facet, s1, 0), vertexOf(facet, s1, 1), vertexOf(facet, s1, 2), coplanarEdges);
-	}
-
-	sqmath::ContactPoint contactWith(const Box& box, const State& s1, const Particle& particle, const sqmath::Pose& pose, unsigned)
+	sqmath::ContactPoint contactWith(const Box& box, const State& s1, const Particle& particle, const sqmath::Pose& pose)
 	{
 		return sqmath::superellipsoidBox(particle.params, pose, toMath(s1.pos), toMath(s1.ori), toMath(box.extents));
 	}
 
-	template <class Functor> unsigned coplanarEdgesOf(const Functor& functor, const Interaction& c)
+	// A facet in the global frame: its vertices and its normal. A facet without rotation (as utils.facet makes them)
+	// takes its local vertices as they are, which the rotation would leave exactly so.
+	struct Triangle {
+		sqmath::Vec3 vertices[3];
+		sqmath::Vec3 normal;
+	};
+	Triangle globalTriangle(const Facet& facet, const State& s1)
 	{
-		if constexpr (std::is_base_of_v<CoplanarFacetEdges, Functor>) return functor.edgesOf(c.getId1());
-		else
-			return 0;
+		const auto& v = facet.vertices;
+		if (s1.ori.coeffs() == Quaternionr::Identity().coeffs())
+			return { { toMath(s1.pos + v[0]), toMath(s1.pos + v[1]), toMath(s1.pos + v[2]) }, toMath(facet.normal) };
+		const Matrix3r rotation = s1.ori.toRotationMatrix();
+		return { { toMath(s1.pos + rotation * v[0]), toMath(s1.pos + rotation * v[1]), toMath(s1.pos + rotation * v[2]) },
+			 toMath(rotation * facet.normal) };
 	}
 
-	// Whether a facet certainly misses the particle, found before the contact solver: its plane is farther from the
-	// centre than the enclosing sphere reaches (a dot product: a slanted facet's box holds many particles that its plane
-	// does not come near), or the particle does not reach the facet's point nearest its centre (the neighbours of a
-	// facet in contact, nearly in its plane, whose edge searches would cost several times the contact's).
-	bool beyondReach(const Facet& facet, const State& s1, const Particle& particle, const sqmath::Pose& pose)
+	// A lower bound on the gap between a facet and the particle, found before the contact solver [m] (<= 0: they may
+	// touch): the facet's plane beyond the enclosing sphere (a dot product: a slanted facet's box holds many particles
+	// that its plane does not come near), else the particle short of the facet's point nearest its centre (the
+	// neighbours of a facet in contact, nearly in its plane, whose edge searches would cost several times the contact's).
+	Real clearanceOf(const Triangle& t, const Particle& particle, const sqmath::Pose& pose)
 	{
-		const Matrix3r rotation = s1.ori.toRotationMatrix();
-		const Vector3r v0       = s1.pos + rotation * facet.vertices[0];
-		if (math::abs((toYade(pose.position) - v0).dot(rotation * facet.normal)) > particle.boundingRadius) return true;
-		return sqmath::separatedFromTriangle(
-		        particle.params,
-		        particle.boundingRadius,
-		        pose,
-		        toMath(v0),
-		        toMath(s1.pos + rotation * facet.vertices[1]),
-		        toMath(s1.pos + rotation * facet.vertices[2]));
+		const Real plane = std::abs((pose.position - t.vertices[0]).dot(t.normal)) - particle.boundingRadius;
+		if (plane > 0) return plane;
+		return sqmath::triangleClearance(particle.params, particle.boundingRadius, pose, t.vertices[0], t.vertices[1], t.vertices[2]);
 	}
-	template <class BoundaryShape> bool beyondReach(const BoundaryShape&, const State&, const Particle&, const sqmath::Pose&) { return false; }
+
+	// A facet that nothing moves (the travel allowed to the particle is all there is).
+	bool atRest(const Body* facet)
+	{
+		return facet && !facet->isDynamic() && facet->state->vel == Vector3r::Zero() && facet->state->angVel == Vector3r::Zero();
+	}
+
+	// How far the particle's surface may move before the collider's next run [m] (FacetColliderInfo); a sphere's turns
+	// leave its surface where it is.
+	Real travelBeforeNextRun(const FacetColliderInfo& stride, const Body& body, const Particle& particle)
+	{
+		const State& s         = *body.state;
+		const Real   displaced = (s.pos - body.bound->refPos).norm();
+		if (particle.isSphere) return sqmath::strideTravel(displaced, body.bound->sweepLength, 0, 0, particle.boundingRadius);
+		const auto* ref    = stride.boundOrientations;
+		const bool  known  = ref && size_t(body.id) < ref->size();
+		const Real  turned = known ? 2 * std::acos(std::min(Real(1), std::abs((*ref)[body.id].dot(s.ori)))) : M_PI;
+		return sqmath::strideTravel(displaced, body.bound->sweepLength, turned, stride.strideRotation, particle.boundingRadius);
+	}
+
+	// Whether a potential pair of a facet and a particle is certainly apart (a positive clearance). Farther than the
+	// collider's stride lets the particle travel before its next run, from a facet at rest, the pair is also set aside
+	// until then (FacetColliderInfo): a facet's potential pairs are mostly its box's particles far from its plane, and
+	// stay so for many steps.
+	template <class Functor> bool provenApart(const Functor& functor, const Triangle& t, const Particle& particle, const sqmath::Pose& pose, Interaction& c)
+	{
+		const Real clearance = clearanceOf(t, particle, pose);
+		if (!(clearance > 0)) return false;
+		if (functor.strideWakesPairs && atRest(Body::byId(c.getId1(), functor.scene).get())) {
+			const Body* body = Body::byId(c.getId2(), functor.scene).get();
+			if (body && body->bound && clearance > travelBeforeNextRun(functor, *body, particle)) c.functorCache.geomExists = false;
+		}
+		return true;
+	}
 
 	template <class BoundaryShape, class Functor>
 	bool boundaryContact(
@@ -436,9 +461,16 @@ namespace {
 	        const shared_ptr<Interaction>& c)
 	{
 		const sqmath::Pose pose = poseOf(s2, shift2);
-		if (!c->isReal() && !force && beyondReach(static_cast<const BoundaryShape&>(boundary), s1, particle, pose)) return false;
-		const auto contact = contactWith(static_cast<const BoundaryShape&>(boundary), s1, particle, pose, coplanarEdgesOf(functor, *c));
-		return storeBoundaryContact(functor, contact, particle, pose, s1, s2, shift2, force, c);
+		if constexpr (std::is_same_v<BoundaryShape, Facet>) {
+			const Triangle t = globalTriangle(static_cast<const Facet&>(boundary), s1);
+			if (!c->isReal() && !force && provenApart(functor, t, particle, pose, *c)) return false;
+			const auto contact = sqmath::superellipsoidTriangle(
+			        particle.params, pose, t.vertices[0], t.vertices[1], t.vertices[2], functor.edgesOf(c->getId1()));
+			return storeBoundaryContact(functor, contact, particle, pose, s1, s2, shift2, force, c);
+		} else {
+			const auto contact = contactWith(static_cast<const BoundaryShape&>(boundary), s1, particle, pose);
+			return storeBoundaryContact(functor, contact, particle, pose, s1, s2, shift2, force, c);
+		}
 	}
 }
 

@@ -211,7 +211,7 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Wall_Superellipsoid_SuperellipsoidGeom);
 
-class Ig2_Facet_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, public CoplanarFacetEdges {
+class Ig2_Facet_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, public FacetColliderInfo {
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off
@@ -219,7 +219,8 @@ public:
 		"Contact of a triangular :yref:`Facet` (body 1, two-sided, no thickness) with a :yref:`Superellipsoid` (body 2): "
 		"face contacts at the particle's deepest point, edge and vertex contacts at the facet point deepest inside the particle. "
 		"Across an edge shared with a coplanar facet (found by :yref:`SuperellipsoidCollider`) only the facet under the "
-		"particle's deepest point makes the contact.");
+		"particle's deepest point makes the contact. A potential pair proven apart by more than the particle can travel before "
+		"the collider's next run (its stride), with a facet that does not move, is passed by until that run.");
 	// clang-format on
 	FUNCTOR2D(Facet, Superellipsoid);
 	DEFINE_FUNCTOR_ORDER_2D(Facet, Superellipsoid);
@@ -270,7 +271,7 @@ public:
 };
 REGISTER_SERIALIZABLE(Ig2_Wall_Sphere_SuperellipsoidGeom);
 
-class Ig2_Facet_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, public CoplanarFacetEdges {
+class Ig2_Facet_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, public FacetColliderInfo {
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off

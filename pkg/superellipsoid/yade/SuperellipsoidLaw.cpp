@@ -96,6 +96,24 @@ namespace {
 		return inverse > 0 ? std::min(g.hertzRadius, 1 / inverse) : g.hertzRadius;
 	}
 
+	// The springs of a facet's contact (the facet body 1) as a contact that continues on a coplanar neighbour takes them.
+	PreviousContacts::FacetContact facetContactOf(Body::id_t facet, const SuperellipsoidGeom& geom, const SuperellipsoidTwistPhys& phys)
+	{
+		return { facet,
+			 geom.normal,
+			 phys.elasticShearForce,
+			 phys.rollingMoment,
+			 phys.elasticOverlap,
+			 phys.forceCoefficient,
+			 phys.forceExponent,
+			 phys.stiffnessRadius,
+			 phys.ks,
+			 phys.rollingStiffness,
+			 phys.twistingMoment,
+			 phys.twistingStiffness,
+			 phys.age };
+	}
+
 	// A new contact of a particle with a facet continues its previous contact with a coplanar neighbour facet (the flat
 	// contact crossed their shared edge): same plane, so the springs carry over as they are.
 	void inheritCoplanarHistory(
@@ -116,13 +134,9 @@ namespace {
 		}
 	}
 
-	// Whether ContactRecorder records the contact of these bodies (a clump member's or a facet's, body 1). Asked of
-	// every contact of a bed without clumps or facets: the class index costs a virtual call, a dynamic_cast across
-	// YADE's libraries compares type names.
-	bool isRecordedByRecorder(const Body& b1, const Body& b2)
-	{
-		return b1.isClumpMember() || b2.isClumpMember() || (b1.shape && b1.shape->getClassIndex() == Facet::getClassIndexStatic());
-	}
+	// Whether a body is a facet: the class index costs a virtual call, a dynamic_cast across YADE's libraries compares
+	// type names.
+	bool isFacet(const Body& b) { return b.shape && b.shape->getClassIndex() == Facet::getClassIndexStatic(); }
 
 	// Mass of the body that moves: a clump member's clump carries the mass.
 	// The body whose mass a contact of `b` moves: its clump, or itself (also for a member whose clump this scene lacks, as
@@ -297,8 +311,8 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	if (geom.penetrationDepth == sqmath::noContactDepth) return false; // a coplanar facet took the contact over
 	const shared_ptr<Body>& b1 = Body::byId(interaction->getId1(), scene);
 	const shared_ptr<Body>& b2 = Body::byId(interaction->getId2(), scene);
-	// Flag first: once set, the rest of the loop skips the shape test (a dynamic_cast per contact).
-	if (!metRecordedContact.load(std::memory_order_relaxed) && isRecordedByRecorder(*b1, *b2)) metRecordedContact.store(true, std::memory_order_relaxed);
+	if ((b1->isClumpMember() || b2->isClumpMember()) && !metClumpContact.load(std::memory_order_relaxed))
+		metClumpContact.store(true, std::memory_order_relaxed);
 
 	sqmath::ContactKinematics k;
 	k.depth                          = geom.penetrationDepth;
@@ -315,7 +329,7 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	// The other contacts between the same two bodies at the previous step (this one's kn is 0 when it is new).
 	if (previous && (b1->isClumpMember() || b2->isClumpMember()))
 		k.parallelStiffness = std::max(Real(0), previous->stiffnessBetween(carrier1.id, carrier2.id) - phys.kn);
-	if (previous && springNotMade(phys) && dynamic_cast<const Facet*>(b1->shape.get())) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
+	if (previous && springNotMade(phys) && isFacet(*b1)) inheritCoplanarHistory(*previous, b2->id, b1->id, geom, phys);
 	k.rollingInertia          = phys.rollingFriction > 0 ? rollingInertia(*b1, carrier1, *b2, carrier2, geom) : 0;
 	k.rollingRadius           = phys.rollingFriction > 0 ? rollingRadius(carrier1, carrier2, geom) : 0;
 	k.twistingInertia         = phys.twistingModulus > 0 ? relativeInertia(*b1, carrier1, *b2, carrier2, geom, geom.normal) : 0;
@@ -341,6 +355,8 @@ bool Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin::applyForces(shared
 	// geometric one by its drift: the force still pushes until the energy is given back).
 	if (geom.penetrationDepth <= 0 && !(phys.elasticOverlap > 0)) return false;
 	balance.count(interaction->linIx, scene->interactions->size());
+	if (loggingStep == scene->iter && isFacet(*b1))
+		facetContactLog[omp_get_thread_num() % facetContactLog.size()].push_back({ b2->id, facetContactOf(b1->id, geom, phys) });
 
 	// The force on body 2 acts at the contact point; body 1 gets the reaction.
 	const Vector3r force  = phys.normalForce + phys.shearForce;
@@ -430,9 +446,10 @@ const PreviousContacts::FacetContact* PreviousContacts::coplanarFacetContact(Bod
 {
 	const auto found = facetContacts.find(particle);
 	if (found == facetContacts.end()) return nullptr;
+	const FacetContact* lowest = nullptr;
 	for (const FacetContact& c : found->second)
-		if (c.facet != facet && c.normal.dot(normal) > 1 - 1e-9) return &c;
-	return nullptr;
+		if (c.facet != facet && c.normal.dot(normal) > 1 - 1e-9 && (!lowest || c.facet < lowest->facet)) lowest = &c;
+	return lowest;
 }
 
 namespace {
@@ -513,13 +530,20 @@ IntrCallback::FuncPtr ContactRecorder::stepInit()
 	const auto laws = superellipsoidLaws(*scene);
 	// the previous loop's laws say whether it met a recorded contact; without a record of the previous step in this
 	// process (the first step, after O.load) the pass is made anyway
-	bool needed = lastIter != scene->iter - 1;
+	bool scan = lastIter != scene->iter - 1;
 	for (auto* law : laws)
-		needed = law->metRecordedContact.exchange(false) || needed;
+		scan = law->metClumpContact.exchange(false) || scan;
 	auto record = boost::make_shared<PreviousContacts>(scene->iter);
-	if (needed) recordContacts(*record);
-	for (auto* law : laws)
+	if (scan) recordContacts(*record);
+	else
+		replayFacetContacts(laws, *record);
+	for (auto* law : laws) {
 		law->previousContacts = record;
+		law->facetContactLog.resize(std::max(1, omp_get_max_threads()));
+		for (auto& thread : law->facetContactLog)
+			thread.clear(); // keeps the capacity
+		law->loggingStep = scene->iter;
+	}
 	lastIter = scene->iter;
 	return nullptr; // nothing to do per interaction
 }
@@ -568,23 +592,16 @@ void ContactRecorder::recordContacts(PreviousContacts& record) const
 		const shared_ptr<Body>& b1 = Body::byId(I->getId1(), scene);
 		const shared_ptr<Body>& b2 = Body::byId(I->getId2(), scene);
 		if (b1->isClumpMember() || b2->isClumpMember()) record.addStiffness(massCarrier(b1, scene).id, massCarrier(b2, scene).id, phys->kn);
-		if (dynamic_cast<const Facet*>(b1->shape.get()))
-			record.addFacetContact(
-			        b2->id,
-			        { b1->id,
-			          static_cast<const SuperellipsoidGeom&>(*I->geom).normal,
-			          phys->elasticShearForce,
-			          phys->rollingMoment,
-			          phys->elasticOverlap,
-			          phys->forceCoefficient,
-			          phys->forceExponent,
-			          phys->stiffnessRadius,
-			          phys->ks,
-			          phys->rollingStiffness,
-			          phys->twistingMoment,
-			          phys->twistingStiffness,
-			          phys->age });
+		if (isFacet(*b1)) record.addFacetContact(b2->id, facetContactOf(b1->id, static_cast<const SuperellipsoidGeom&>(*I->geom), *phys));
 	}
+}
+
+void ContactRecorder::replayFacetContacts(const std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>& laws, PreviousContacts& record)
+{
+	for (const auto* law : laws)
+		for (const auto& thread : law->facetContactLog)
+			for (const auto& [particle, contact] : thread)
+				record.addFacetContact(particle, contact);
 }
 
 /* SuperellipsoidIntegrator */

@@ -146,7 +146,8 @@ public:
 		return found == stiffness.end() ? 0 : found->second;
 	}
 	void addFacetContact(Body::id_t particle, const FacetContact& contact) { facetContacts[particle].push_back(contact); }
-	// The particle's previous contact with another facet in the plane of `normal`, or null.
+	// The particle's previous contact with another facet in the plane of `normal` (of several, the lowest facet id: the
+	// same whatever order they were recorded in), or null.
 	const FacetContact* coplanarFacetContact(Body::id_t particle, Body::id_t facet, const Vector3r& normal) const;
 	const long          iter; // the step whose interaction loop uses this record (made before that loop)
 
@@ -199,11 +200,15 @@ public:
 	bool applyForces(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction);
 	// Published by ContactRecorder before each interaction loop, for it; read-only during the loop.
 	shared_ptr<const PreviousContacts> previousContacts;
-	// Whether this loop met a contact that ContactRecorder records (a clump member's or a facet's); it reads and clears
-	// it, and skips its pass over the interactions when no law met one.
-	std::atomic<bool>    metRecordedContact { false };
-	LoopBalanceCounters  balance;
-	ContactEnergyTracker energy;
+	// Whether this loop met a contact of a clump member; ContactRecorder reads and clears it, and skips its pass over
+	// the interactions when no law met one.
+	std::atomic<bool> metClumpContact { false };
+	// The facet contacts this loop kept, as they leave it (particle, contact), per thread: the next step's record of
+	// them without a pass over the interactions. Kept only in the steps ContactRecorder opened it for (loggingStep).
+	std::vector<std::vector<std::pair<Body::id_t, PreviousContacts::FacetContact>>> facetContactLog;
+	long                                                                            loggingStep { -1 };
+	LoopBalanceCounters                                                             balance;
+	ContactEnergyTracker                                                            energy;
 	FUNCTOR2D(SuperellipsoidGeom, SuperellipsoidPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, LawFunctor,
@@ -237,7 +242,9 @@ public:
 private:
 	void recordContacts(PreviousContacts& record) const; // the pass over the interactions
 	long lastIter { -1 };                                // the step of the last record (-1: none in this process)
-	                                                     // clang-format off
+	// The facet contacts the laws logged in the previous loop, into the record.
+	static void replayFacetContacts(const std::vector<Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin*>& laws, PreviousContacts& record);
+	// clang-format off
 	YADE_CLASS_BASE_DOC(ContactRecorder, IntrCallback,
 		"A callback of the :yref:`InteractionLoop` (``superellipsoid.engines()`` puts it in the loop's "
 		":yref:`callbacks<InteractionLoop.callbacks>`) that records, before the loop, what "
@@ -246,12 +253,14 @@ private:
 		"one body), from which each such contact's dashpot takes its share of the mass, so that the group has the requested "
 		"restitution (a new contact joins its group at the next step); (2) each particle's contacts with facets, so that a new "
 		"facet contact in the plane of the previous one (a flat contact crossing the edge shared by two coplanar facets) keeps "
-		"its springs. Serial and in the interactions' order, so the result does not depend on the number of threads. The "
+		"its springs. The sums are made serially in the interactions' order and the facet contact taken is the same in any "
+		"order, so the result does not depend on the number of threads. The "
 		"record is made from the contacts as they were left by the previous step, which a saved scene holds: after ``O.load`` "
-		"the run continues as it would have. When the previous loop met no contact of a clump member or a facet, the pass "
-		"over the interactions is skipped. A hand-made engine list without it damps every contact on its own and hands no "
+		"the run continues as it would have. The facet contacts come from the laws, which log them as they leave the previous "
+		"loop; the pass over the interactions is made only when that loop met a contact of a clump member (or at the first "
+		"step in this process). A hand-made engine list without it damps every contact on its own and hands no "
 		"facet history over.");
-	                                                     // clang-format on
+	// clang-format on
 };
 REGISTER_SERIALIZABLE(ContactRecorder);
 
