@@ -10,7 +10,7 @@
 # and rerun after rotations. Negative control: YADE's own InsertionSortCollider with the same verlet distance (it
 # watches translations only) misses contacts in the same run. The same in a box of facets (geom.facetBox), whose
 # functors set aside the potential pairs they prove apart for the rest of the stride (the collider's next run wakes
-# them): no contact missed there either. Also: the verlet distance engines() resolves for a scene of spheres (0.1 of
+# them): no contact missed there either, also when the box's lid, at rest so far, starts moving into the particles. Also: the verlet distance engines() resolves for a scene of spheres (0.1 of
 # the radius) and for an explicit value (applied to super-ellipsoids as given).
 O.reset()
 
@@ -55,8 +55,10 @@ def _strideCheck():
 	def contacts():
 		return {(min(I.id1, I.id2), max(I.id1, I.id2)): I.geom.penetrationDepth for I in O.interactions if I.isReal}
 
-	def run(collider, container='walls'):
-		"""Returns (missed contacts, contacts compared, max depth difference / smallest, collider runs, steps, verletDist)."""
+	def run(collider, container='walls', lidSpeed=0):
+		"""Returns (missed contacts, contacts compared, max depth difference / smallest, collider runs, steps, verletDist,
+		contacts compared with the lid). With lidSpeed, the facets of the box's top face start moving down at that speed
+		[m/s] at a third of the run (set between two steps, as a user's PyRunner would)."""
 		O.switchToScene(0)
 		O.resetThisScene()
 		engineList = engines(gravity=(0, 0, 0), restitution=0.9)
@@ -66,28 +68,34 @@ def _strideCheck():
 		exactScene = O.addScene()
 		O.switchToScene(exactScene)
 		build(engines(gravity=(0, 0, 0), restitution=0.9, verletDist=0)[:4], container)  # contacts only: no integrator
-		missed, compared, worst, steps = 0, 0, 0.0, 3000
+		missed, compared, worst, steps, lidCompared = 0, 0, 0.0, 3000, 0
+		O.switchToScene(0)
+		lid = {b.id for b in O.bodies if isinstance(b.shape, Facet) and b.state.pos[2] > 0.05}
 		for step in range(steps):
 			O.switchToScene(0)
-			poses = [(O.bodies[i].state.pos, O.bodies[i].state.ori) for i in ids]
+			if lidSpeed and step == steps // 3:
+				for i in lid:
+					O.bodies[i].state.vel = Vector3(0, 0, -lidSpeed)
+			poses = [(b.state.pos, b.state.ori) for b in O.bodies]  # particles and moving facets alike
 			O.step()
 			strided = contacts()
 			O.switchToScene(exactScene)
-			for i, (pos, ori) in zip(ids, poses):
-				O.bodies[i].state.pos, O.bodies[i].state.ori = pos, ori
+			for b, (pos, ori) in zip(O.bodies, poses):
+				b.state.pos, b.state.ori = pos, ori
 			O.step()
 			for pair, depth in contacts().items():
 				if depth <= 1e-6 * smallest:
 					continue
 				compared += 1
+				lidCompared += pair[0] in lid or pair[1] in lid
 				if pair not in strided:
 					missed += 1
 				else:
 					worst = max(worst, abs(strided[pair] - depth) / smallest)
 		O.switchToScene(0)
-		return missed, compared, worst, O.engines[1].numAction, steps, O.engines[1].verletDist
+		return missed, compared, worst, O.engines[1].numAction, steps, O.engines[1].verletDist, lidCompared
 
-	missed, compared, worst, runs, steps, verlet = run(None)
+	missed, compared, worst, runs, steps, verlet, _ = run(None)
 	check(compared > 200, "too few contacts to compare (%d): the bodies do not collide" % compared)
 	check(missed == 0, "the strided collider missed %d of %d contacts" % (missed, compared))
 	check(worst < 1e-5, "depth differs by %.3g of the smallest half-length from the every-step collider's" % worst)
@@ -99,7 +107,7 @@ def _strideCheck():
 	        "smallest half-length; collider ran %d times (verletDist %.3g m, rotationMargin 0.02)" % (steps, compared, missed, worst, runs, verlet)
 	)
 
-	missed, compared, worst, runs, steps, _ = run(None, 'facets')
+	missed, compared, worst, runs, steps, _, _ = run(None, 'facets')
 	check(compared > 200, "too few contacts to compare in the box of facets (%d)" % compared)
 	check(missed == 0, "in a box of facets the strided collider missed %d of %d contacts" % (missed, compared))
 	check(worst < 1e-5, "in a box of facets depth differs by %.3g of the smallest half-length" % worst)
@@ -109,7 +117,19 @@ def _strideCheck():
 	        "collider ran %d times" % (compared, missed, worst, runs)
 	)
 
-	plainMissed, plainCompared, _, plainRuns, _, _ = run(
+	# The lid starts moving down after a third of the run: its pairs set aside while it rested must be looked at again
+	# (the collider reruns when a resting facet moves), or the lid would pass into the particles unseen.
+	lidSpeed = 0.025 / (2000 * O.dt)  # reaches the particles' layer within the run
+	missed, compared, worst, runs, steps, _, lidCompared = run(None, 'facets', lidSpeed)
+	check(lidCompared > 50, "the moving lid touched too few particles (%d contacts compared)" % lidCompared)
+	check(missed == 0, "with a lid that starts moving the strided collider missed %d of %d contacts" % (missed, compared))
+	check(worst < 1e-5, "with a moving lid depth differs by %.3g of the smallest half-length" % worst)
+	print(
+	        "checkColliderStride: a lid of facets that starts moving at %.2g m/s: %d contacts compared (%d with the lid): %d missed, "
+	        "depth within %.2g of the smallest half-length" % (lidSpeed, compared, lidCompared, missed, worst)
+	)
+
+	plainMissed, plainCompared, _, plainRuns, _, _, _ = run(
 	        InsertionSortCollider([Bo1_Superellipsoid_Aabb(), Bo1_Wall_Aabb()], verletDist=verlet, label='collider')
 	)
 	print(

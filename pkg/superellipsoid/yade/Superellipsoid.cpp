@@ -234,6 +234,7 @@ void SuperellipsoidCollider::action()
 		verletDist      = math::isinf(size) ? 0 : math::abs(verletDist) * size;
 	}
 	boundOrientations.resize(scene->bodies->size(), Quaternionr::Identity());
+	recordRestingFacets();
 	shareWithFunctors();
 	InsertionSortCollider::action();
 	functorErrors::rethrowRecorded();
@@ -299,7 +300,37 @@ void SuperellipsoidCollider::shareWithFunctors()
 					facetFunctor->strideWakesPairs  = stride;
 					facetFunctor->strideRotation    = margin;
 					facetFunctor->boundOrientations = &boundOrientations;
+					facetFunctor->restingFacets     = &facetAtRest;
 				}
+}
+
+// The facets at rest now (not dynamic, no velocity), recorded with their poses while the stride is active: until the
+// next run they do not move, or isActivated starts it.
+void SuperellipsoidCollider::recordRestingFacets()
+{
+	restingFacets.clear();
+	facetAtRest.assign(scene->bodies->size(), 0);
+	if (!(verletDist > 0) || scene->isPeriodic) return;
+	for (const auto& b : *scene->bodies) {
+		if (!b || b->isDynamic() || !dynamic_cast<const Facet*>(b->shape.get())) continue;
+		const State& s = *b->state;
+		if (s.vel != Vector3r::Zero() || s.angVel != Vector3r::Zero()) continue;
+		restingFacets.push_back({ b->id, s.pos, s.ori });
+		facetAtRest[b->id] = 1;
+	}
+}
+
+// Whether a facet recorded at rest has moved, got a velocity or gone.
+bool SuperellipsoidCollider::restingFacetMoved() const
+{
+	for (const RestingFacet& f : restingFacets) {
+		if (size_t(f.id) >= scene->bodies->size()) return true;
+		const auto& b = (*scene->bodies)[f.id];
+		if (!b || b->isDynamic()) return true;
+		const State& s = *b->state;
+		if (s.pos != f.pos || s.ori.coeffs() != f.ori.coeffs() || s.vel != Vector3r::Zero() || s.angVel != Vector3r::Zero()) return true;
+	}
+	return false;
 }
 
 // The potential pairs a facet functor set aside until this run (FacetColliderInfo) are looked at again; a pair whose
@@ -320,7 +351,7 @@ bool SuperellipsoidCollider::isActivated()
 		const auto& b = (*scene->bodies)[id];
 		if (b && math::abs(boundOrientations[id].dot(b->state->ori)) < cosHalfMargin) return true;
 	}
-	return false;
+	return restingFacetMoved();
 }
 
 } // namespace yade

@@ -93,9 +93,10 @@ REGISTER_SERIALIZABLE(Bo1_Superellipsoid_Aabb);
 // - Per body id, the bit mask of a facet's edges shared with a coplanar facet (bit i: edge from vertex i to vertex i+1):
 //   only one facet carries a flat contact across such an edge.
 // - Its stride: while it is active, no body's centre moves farther than its bound's sweep length along any axis, nor
-//   does a super-ellipsoid turn by more than rotationMargin, between two runs; a potential pair whose clearance exceeds
-//   that travel stays apart until the next run, so a functor may set it aside (functorCache.geomExists false: the
-//   interaction loop skips it) and the collider sets every such pair back at its next run.
+//   does a super-ellipsoid turn by more than rotationMargin, nor does a facet that rested at the last run move at all,
+//   between two runs; a potential pair of such a facet whose clearance exceeds the particle's travel stays apart until
+//   the next run, so a functor may set it aside (functorCache.geomExists false: the interaction loop skips it) and the
+//   collider sets every such pair back at its next run.
 class FacetColliderInfo {
 public:
 	unsigned                                     edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
@@ -103,6 +104,8 @@ public:
 	bool                                         strideWakesPairs { false };    // the collider sets aside pairs back at each run
 	Real                                         strideRotation { 0 };          // rotationMargin of that stride [rad]
 	const std::vector<Quaternionr>*              boundOrientations { nullptr }; // per body id, the orientation its bound was made for
+	const std::vector<unsigned char>*            restingFacets { nullptr };     // per body id, 1: a facet at rest since the last run
+	bool restsUntilNextRun(Body::id_t facet) const { return restingFacets && size_t(facet) < restingFacets->size() && (*restingFacets)[facet]; }
 };
 
 class SuperellipsoidCollider : public InsertionSortCollider {
@@ -114,10 +117,19 @@ private:
 	void                                         refuseInvalidScene() const;
 	void                                         shareWithFunctors();
 	void                                         wakeSetAsidePairs() const;
+	void                                         recordRestingFacets();
+	bool                                         restingFacetMoved() const;
 	shared_ptr<const std::vector<unsigned char>> coplanarEdges; // found again whenever the set of facet bodies changes
 	size_t                                       facetsOfTable { 0 };
 	std::vector<Quaternionr>                     boundOrientations;
 	std::vector<Body::id_t>                      rotatingBodies; // the super-ellipsoids bounded by the last run, watched by isActivated
+	struct RestingFacet {
+		Body::id_t  id;
+		Vector3r    pos;
+		Quaternionr ori;
+	};
+	std::vector<RestingFacet>  restingFacets; // the facets at rest at the last run (with a stride), watched by isActivated
+	std::vector<unsigned char> facetAtRest;   // per body id, 1 for those; shared with the facet functors
 
 public:
 	// clang-format off
@@ -129,6 +141,8 @@ public:
 		"is relative to the smallest sphere radius or super-ellipsoid half-length (YADE's own counts spheres only). "
 		"When facets are added, erased or replaced it also finds the edges shared by coplanar facets "
 		"(e.g. the diagonals of ``geom.facetBox`` faces), so that a flat contact across such an edge is counted once. "
+		"It also reruns when a facet that was at rest (not dynamic, no velocity) at its last run moves or gets a velocity, so "
+		"that the facet functors may pass by the pairs of resting facets they proved apart for the rest of the stride. "
 		"In a periodic cell (``O.periodic``, also sheared or deforming) the bounds are made in the cell's unsheared frame. "
 		"It refuses, with RuntimeError from ``O.step()``/``O.run()``, a body with a non-finite position or orientation or a material other than FrictMat (the contact law serves FrictMat only), "
 		"a sphere or super-ellipsoid whose enclosing sphere is wider than half the narrowest width of the periodic cell "

@@ -415,12 +415,6 @@ namespace {
 		return sqmath::triangleClearance(particle.params, particle.boundingRadius, pose, t.vertices[0], t.vertices[1], t.vertices[2]);
 	}
 
-	// A facet that nothing moves (the travel allowed to the particle is all there is).
-	bool atRest(const Body* facet)
-	{
-		return facet && !facet->isDynamic() && facet->state->vel == Vector3r::Zero() && facet->state->angVel == Vector3r::Zero();
-	}
-
 	// How far the particle's surface may move before the collider's next run [m] (FacetColliderInfo); a sphere's turns
 	// leave its surface where it is.
 	Real travelBeforeNextRun(const FacetColliderInfo& stride, const Body& body, const Particle& particle)
@@ -435,14 +429,14 @@ namespace {
 	}
 
 	// Whether a potential pair of a facet and a particle is certainly apart (a positive clearance). Farther than the
-	// collider's stride lets the particle travel before its next run, from a facet at rest, the pair is also set aside
+	// collider's stride lets the particle travel before its next run, from a facet at rest till then, the pair is set aside
 	// until then (FacetColliderInfo): a facet's potential pairs are mostly its box's particles far from its plane, and
 	// stay so for many steps.
 	template <class Functor> bool provenApart(const Functor& functor, const Triangle& t, const Particle& particle, const sqmath::Pose& pose, Interaction& c)
 	{
 		const Real clearance = clearanceOf(t, particle, pose);
 		if (!(clearance > 0)) return false;
-		if (functor.strideWakesPairs && atRest(Body::byId(c.getId1(), functor.scene).get())) {
+		if (functor.strideWakesPairs && functor.restsUntilNextRun(c.getId1())) {
 			const Body* body = Body::byId(c.getId2(), functor.scene).get();
 			if (body && body->bound && clearance > travelBeforeNextRun(functor, *body, particle)) c.functorCache.geomExists = false;
 		}
