@@ -93,9 +93,10 @@ def _strideCheck():
 				else:
 					worst = max(worst, abs(strided[pair] - depth) / smallest)
 		O.switchToScene(0)
-		return missed, compared, worst, O.engines[1].numAction, steps, O.engines[1].verletDist, lidCompared
+		setAside = sum(f.pairsSetAside() for f in O.engines[2].geomDispatcher.functors if hasattr(f, 'pairsSetAside'))
+		return missed, compared, worst, O.engines[1].numAction, steps, O.engines[1].verletDist, lidCompared, setAside
 
-	missed, compared, worst, runs, steps, verlet, _ = run(None)
+	missed, compared, worst, runs, steps, verlet, _, _ = run(None)
 	check(compared > 200, "too few contacts to compare (%d): the bodies do not collide" % compared)
 	check(missed == 0, "the strided collider missed %d of %d contacts" % (missed, compared))
 	check(worst < 1e-5, "depth differs by %.3g of the smallest half-length from the every-step collider's" % worst)
@@ -107,20 +108,21 @@ def _strideCheck():
 	        "smallest half-length; collider ran %d times (verletDist %.3g m, rotationMargin 0.02)" % (steps, compared, missed, worst, runs, verlet)
 	)
 
-	missed, compared, worst, runs, steps, _, _ = run(None, 'facets')
+	missed, compared, worst, runs, steps, _, _, setAside = run(None, 'facets')
+	check(setAside > 1000, "the facet functors set aside %d pairs: the path under test was not taken" % setAside)
 	check(compared > 200, "too few contacts to compare in the box of facets (%d)" % compared)
 	check(missed == 0, "in a box of facets the strided collider missed %d of %d contacts" % (missed, compared))
 	check(worst < 1e-5, "in a box of facets depth differs by %.3g of the smallest half-length" % worst)
 	check(10 < runs < steps / 2, "in a box of facets the strided collider ran %d times in %d steps" % (runs, steps))
 	print(
 	        "checkColliderStride: in a box of facets, %d contacts compared: %d missed, depth within %.2g of the smallest half-length; "
-	        "collider ran %d times" % (compared, missed, worst, runs)
+	        "collider ran %d times, %d potential pairs set aside for the rest of a stride" % (compared, missed, worst, runs, setAside)
 	)
 
 	# The lid starts moving down after a third of the run: its pairs set aside while it rested must be looked at again
 	# (the collider reruns when a resting facet moves), or the lid would pass into the particles unseen.
 	lidSpeed = 0.025 / (2000 * O.dt)  # reaches the particles' layer within the run
-	missed, compared, worst, runs, steps, _, lidCompared = run(None, 'facets', lidSpeed)
+	missed, compared, worst, runs, steps, _, lidCompared, _ = run(None, 'facets', lidSpeed)
 	check(lidCompared > 50, "the moving lid touched too few particles (%d contacts compared)" % lidCompared)
 	check(missed == 0, "with a lid that starts moving the strided collider missed %d of %d contacts" % (missed, compared))
 	check(worst < 1e-5, "with a moving lid depth differs by %.3g of the smallest half-length" % worst)
@@ -129,7 +131,7 @@ def _strideCheck():
 	        "depth within %.2g of the smallest half-length" % (lidSpeed, compared, lidCompared, missed, worst)
 	)
 
-	plainMissed, plainCompared, _, plainRuns, _, _, _ = run(
+	plainMissed, plainCompared, _, plainRuns, _, _, _, _ = run(
 	        InsertionSortCollider([Bo1_Superellipsoid_Aabb(), Bo1_Wall_Aabb()], verletDist=verlet, label='collider')
 	)
 	print(

@@ -236,9 +236,9 @@ void SuperellipsoidCollider::action()
 	boundOrientations.resize(scene->bodies->size(), Quaternionr::Identity());
 	recordRestingFacets();
 	shareWithFunctors();
+	wakeSetAsidePairs(*scene); // before the bounds are remade: nothing set aside survives into the new stride
 	InsertionSortCollider::action();
 	functorErrors::rethrowRecorded();
-	wakeSetAsidePairs();
 	rotatingBodies.clear();
 	for (const auto& b : *scene->bodies)
 		if (b && b->bound && dynamic_cast<const Superellipsoid*>(b->shape.get())) rotatingBodies.push_back(b->id);
@@ -292,15 +292,18 @@ void SuperellipsoidCollider::shareWithFunctors()
 			bo1->rotationMargin    = margin;
 			bo1->boundOrientations = &boundOrientations;
 		}
+	facetFunctors.clear();
 	for (const auto& e : scene->engines)
 		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get()))
 			for (const auto& f : loop->geomDispatcher->functors)
 				if (auto* facetFunctor = dynamic_cast<FacetColliderInfo*>(f.get())) {
 					facetFunctor->table             = coplanarEdges;
 					facetFunctor->strideWakesPairs  = stride;
+					facetFunctor->strideStep        = scene->iter;
 					facetFunctor->strideRotation    = margin;
 					facetFunctor->boundOrientations = &boundOrientations;
-					facetFunctor->restingFacets     = &facetAtRest;
+					facetFunctor->facetAtRest       = &facetAtRest;
+					facetFunctors.push_back(f);
 				}
 }
 
@@ -315,34 +318,68 @@ void SuperellipsoidCollider::recordRestingFacets()
 		if (!b || b->isDynamic() || !dynamic_cast<const Facet*>(b->shape.get())) continue;
 		const State& s = *b->state;
 		if (s.vel != Vector3r::Zero() || s.angVel != Vector3r::Zero()) continue;
-		restingFacets.push_back({ b->id, s.pos, s.ori });
+		const auto& v = static_cast<const Facet&>(*b->shape).vertices;
+		restingFacets.push_back({ b->id, s.pos, s.ori, b->shape.get(), { v[0], v[1], v[2] } });
 		facetAtRest[b->id] = 1;
 	}
 }
 
-// Whether a facet recorded at rest has moved, got a velocity or gone.
+// Whether a facet recorded at rest has moved, changed its vertices, got a velocity or gone.
 bool SuperellipsoidCollider::restingFacetMoved() const
 {
 	for (const RestingFacet& f : restingFacets) {
 		if (size_t(f.id) >= scene->bodies->size()) return true;
 		const auto& b = (*scene->bodies)[f.id];
-		if (!b || b->isDynamic()) return true;
-		const State& s = *b->state;
-		if (s.pos != f.pos || s.ori.coeffs() != f.ori.coeffs() || s.vel != Vector3r::Zero() || s.angVel != Vector3r::Zero()) return true;
+		if (!b || b->shape.get() != f.shape || b->isDynamic()) return true;
+		const auto*  facet = static_cast<const Facet*>(f.shape);
+		const State& s     = *b->state;
+		// NewtonIntegrator normalises every orientation each step: a turn of round-off (1 - |q0.q| below 1e-15, under
+		// 5e-8 rad) is no move
+		if (s.pos != f.pos || 1 - math::abs(s.ori.dot(f.ori)) > 1e-15 || s.vel != Vector3r::Zero() || s.angVel != Vector3r::Zero()) return true;
+		for (int k = 0; k < 3; ++k)
+			if (facet->vertices[k] != f.vertices[k]) return true;
 	}
 	return false;
 }
 
-// The potential pairs a facet functor set aside until this run (FacetColliderInfo) are looked at again; a pair whose
-// shapes have no functor keeps its mark (it has no functor in its cache).
-void SuperellipsoidCollider::wakeSetAsidePairs() const
+// Whether a body is farther from its bound's reference than its sweep length along an axis: moved since the last
+// integration (from Python, between two steps), which NewtonIntegrator's maximum, read by InsertionSortCollider, has
+// not seen.
+bool SuperellipsoidCollider::movedUnseen() const
 {
-	for (const auto& I : *scene->interactions)
+	for (const auto& b : *scene->bodies) {
+		if (!b || !b->bound) continue;
+		const Real displaced = (b->state->pos - b->bound->refPos).cwiseAbs().maxCoeff();
+		if (displaced > 0 && displaced >= b->bound->sweepLength) return true; // NewtonIntegrator's test
+	}
+	return false;
+}
+
+// The facet functors it shared its stride with learn that it still watches, in this step.
+void SuperellipsoidCollider::markWatched()
+{
+	for (const auto& weak : facetFunctors)
+		if (const auto f = weak.lock())
+			if (auto* facetFunctor = dynamic_cast<FacetColliderInfo*>(f.get())) facetFunctor->strideStep = scene->iter;
+}
+
+long FacetColliderInfo::pairsSetAside() const
+{
+	long n = 0;
+	for (const Count& c : setAsideCounts)
+		n += c.n;
+	return n;
+}
+
+void wakeSetAsidePairs(Scene& scene)
+{
+	for (const auto& I : *scene.interactions)
 		if (!I->functorCache.geomExists && I->functorCache.geom) I->functorCache.geomExists = true;
 }
 
 bool SuperellipsoidCollider::isActivated()
 {
+	markWatched();
 	if (InsertionSortCollider::isActivated()) return true;
 	// rotated by more than the margin: |q0.q| = cos(angle / 2) below cos(margin / 2), without an acos per body
 	const Real cosHalfMargin = math::cos(0.5 * rotationMargin);
@@ -351,7 +388,7 @@ bool SuperellipsoidCollider::isActivated()
 		const auto& b = (*scene->bodies)[id];
 		if (b && math::abs(boundOrientations[id].dot(b->state->ori)) < cosHalfMargin) return true;
 	}
-	return restingFacetMoved();
+	return !restingFacets.empty() && (restingFacetMoved() || movedUnseen());
 }
 
 } // namespace yade

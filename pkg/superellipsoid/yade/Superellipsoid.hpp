@@ -3,6 +3,7 @@
 #include <core/Dispatching.hpp>
 #include <core/Shape.hpp>
 #include <pkg/common/InsertionSortCollider.hpp>
+#include <omp.h>
 #include <superellipsoid/math/SuperellipsoidGeometry.hpp>
 
 namespace yade {
@@ -89,24 +90,47 @@ public:
 };
 REGISTER_SERIALIZABLE(Bo1_Superellipsoid_Aabb);
 
-// What SuperellipsoidCollider tells the facet contact functors at each run.
+// What SuperellipsoidCollider tells the facet contact functors.
 // - Per body id, the bit mask of a facet's edges shared with a coplanar facet (bit i: edge from vertex i to vertex i+1):
 //   only one facet carries a flat contact across such an edge.
-// - Its stride: while it is active, no body's centre moves farther than its bound's sweep length along any axis, nor
-//   does a super-ellipsoid turn by more than rotationMargin, nor does a facet that rested at the last run move at all,
-//   between two runs; a potential pair of such a facet whose clearance exceeds the particle's travel stays apart until
-//   the next run, so a functor may set it aside (functorCache.geomExists false: the interaction loop skips it) and the
-//   collider sets every such pair back at its next run.
+// - Its stride: while it is active, between two runs no body's centre moves farther than its bound's sweep length
+//   along any axis, no super-ellipsoid turns by more than rotationMargin, and no facet that rested at the last run
+//   moves (else the collider runs at once). A potential pair of such a facet whose clearance exceeds the particle's
+//   travel stays apart until the next run, so a functor may set it aside (functorCache.geomExists false: the
+//   interaction loop skips it); the collider sets every such pair back at its next run. The stride holds only in the
+//   steps the collider watched (strideStep, written by its isActivated): a collider removed or made dead stops it, and
+//   ContactRecorder then sets the pairs back (wakeSetAsidePairs).
 class FacetColliderInfo {
 public:
-	unsigned                                     edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
+	unsigned edgesOf(Body::id_t facet) const { return table && size_t(facet) < table->size() ? (*table)[facet] : 0; }
+	// Whether the pairs of this facet may be set aside in this step.
+	bool mayBeSetAside(Body::id_t facet, long step) const
+	{
+		return strideWakesPairs && strideStep == step && facetAtRest && size_t(facet) < facetAtRest->size() && (*facetAtRest)[facet];
+	}
+	void countSetAside() const { ++setAsideCounts[omp_get_thread_num() % setAsideCounts.size()].n; }
+	long pairsSetAside() const; // since the functor was made, all threads
+
 	shared_ptr<const std::vector<unsigned char>> table;
 	bool                                         strideWakesPairs { false };    // the collider sets aside pairs back at each run
+	long                                         strideStep { -1 };             // the last step the collider watched
 	Real                                         strideRotation { 0 };          // rotationMargin of that stride [rad]
 	const std::vector<Quaternionr>*              boundOrientations { nullptr }; // per body id, the orientation its bound was made for
-	const std::vector<unsigned char>*            restingFacets { nullptr };     // per body id, 1: a facet at rest since the last run
-	bool restsUntilNextRun(Body::id_t facet) const { return restingFacets && size_t(facet) < restingFacets->size() && (*restingFacets)[facet]; }
+	const std::vector<unsigned char>*            facetAtRest { nullptr };       // per body id, 1: a facet at rest since the last run
+
+private:
+	struct alignas(64) Count {
+		long n { 0 };
+	};
+	mutable std::vector<Count> setAsideCounts = std::vector<Count>(std::max(1, omp_get_max_threads()));
 };
+
+// FacetColliderInfo::pairsSetAside for Python, as a method of each facet functor.
+template <class FacetFunctor> long pairsSetAsideOf(const FacetFunctor& f) { return f.pairsSetAside(); }
+
+// Sets back the potential pairs a facet functor set aside (FacetColliderInfo); a pair whose shapes have no functor keeps
+// its mark (it has no functor in its cache).
+void wakeSetAsidePairs(Scene& scene);
 
 class SuperellipsoidCollider : public InsertionSortCollider {
 public:
@@ -116,20 +140,24 @@ public:
 private:
 	void                                         refuseInvalidScene() const;
 	void                                         shareWithFunctors();
-	void                                         wakeSetAsidePairs() const;
 	void                                         recordRestingFacets();
 	bool                                         restingFacetMoved() const;
+	bool                                         movedUnseen() const; // a body farther from its bound than its sweep length
+	void                                         markWatched();
 	shared_ptr<const std::vector<unsigned char>> coplanarEdges; // found again whenever the set of facet bodies changes
 	size_t                                       facetsOfTable { 0 };
 	std::vector<Quaternionr>                     boundOrientations;
 	std::vector<Body::id_t>                      rotatingBodies; // the super-ellipsoids bounded by the last run, watched by isActivated
 	struct RestingFacet {
-		Body::id_t  id;
-		Vector3r    pos;
-		Quaternionr ori;
+		Body::id_t   id;
+		Vector3r     pos;
+		Quaternionr  ori;
+		const Shape* shape; // the facet then (a shape replaced is a move)
+		Vector3r     vertices[3];
 	};
-	std::vector<RestingFacet>  restingFacets; // the facets at rest at the last run (with a stride), watched by isActivated
-	std::vector<unsigned char> facetAtRest;   // per body id, 1 for those; shared with the facet functors
+	std::vector<RestingFacet>                  restingFacets; // the facets at rest at the last run (with a stride), watched by isActivated
+	std::vector<unsigned char>                 facetAtRest;   // per body id, 1 for those; shared with the facet functors
+	std::vector<boost::weak_ptr<IGeomFunctor>> facetFunctors; // those it shared its stride with, told each step it watched
 
 public:
 	// clang-format off

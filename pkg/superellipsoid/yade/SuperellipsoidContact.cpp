@@ -436,9 +436,12 @@ namespace {
 	{
 		const Real clearance = clearanceOf(t, particle, pose);
 		if (!(clearance > 0)) return false;
-		if (functor.strideWakesPairs && functor.restsUntilNextRun(c.getId1())) {
+		if (functor.mayBeSetAside(c.getId1(), functor.scene->iter)) {
 			const Body* body = Body::byId(c.getId2(), functor.scene).get();
-			if (body && body->bound && clearance > travelBeforeNextRun(functor, *body, particle)) c.functorCache.geomExists = false;
+			if (body && body->bound && clearance > travelBeforeNextRun(functor, *body, particle)) {
+				c.functorCache.geomExists = false;
+				functor.countSetAside();
+			}
 		}
 		return true;
 	}

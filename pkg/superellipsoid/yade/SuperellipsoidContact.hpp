@@ -215,12 +215,14 @@ class Ig2_Facet_Superellipsoid_SuperellipsoidGeom : public Ig2_Superellipsoid_Ba
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off
-	YADE_CLASS_BASE_DOC(Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
 		"Contact of a triangular :yref:`Facet` (body 1, two-sided, no thickness) with a :yref:`Superellipsoid` (body 2): "
 		"face contacts at the particle's deepest point, edge and vertex contacts at the facet point deepest inside the particle. "
 		"Across an edge shared with a coplanar facet (found by :yref:`SuperellipsoidCollider`) only the facet under the "
 		"particle's deepest point makes the contact. A potential pair proven apart by more than the particle can travel before "
-		"the collider's next run (its stride), with a facet that does not move, is passed by until that run.");
+		"the collider's next run (its stride), with a facet at rest, is passed by until that run.", , ,
+		.def("pairsSetAside", &pairsSetAsideOf<Ig2_Facet_Superellipsoid_SuperellipsoidGeom>, "How many times a potential pair was set aside for the rest of a stride, since the functor was made.")
+	);
 	// clang-format on
 	FUNCTOR2D(Facet, Superellipsoid);
 	DEFINE_FUNCTOR_ORDER_2D(Facet, Superellipsoid);
@@ -275,10 +277,12 @@ class Ig2_Facet_Sphere_SuperellipsoidGeom : public Ig2_Superellipsoid_Base, publ
 public:
 	SUPERELLIPSOID_IG2_GO
 	// clang-format off
-	YADE_CLASS_BASE_DOC(Ig2_Facet_Sphere_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ig2_Facet_Sphere_SuperellipsoidGeom, Ig2_Superellipsoid_Base,
 		"Contact of a :yref:`Facet` (body 1) with a :yref:`Sphere` (body 2) as a :yref:`SuperellipsoidGeom`, as "
-		":yref:`Ig2_Facet_Superellipsoid_SuperellipsoidGeom` does (one contact across edges shared by coplanar facets); "
-		"Hertz radius = sphere radius on faces, edges and vertices alike.");
+		":yref:`Ig2_Facet_Superellipsoid_SuperellipsoidGeom` does (one contact across edges shared by coplanar facets, pairs "
+		"proven apart set aside for the rest of the collider's stride); Hertz radius = sphere radius on faces, edges and vertices alike.", , ,
+		.def("pairsSetAside", &pairsSetAsideOf<Ig2_Facet_Sphere_SuperellipsoidGeom>, "How many times a potential pair was set aside for the rest of a stride, since the functor was made.")
+	);
 	// clang-format on
 	FUNCTOR2D(Facet, Sphere);
 	DEFINE_FUNCTOR_ORDER_2D(Facet, Sphere);

@@ -1,6 +1,7 @@
 #include "SuperellipsoidLaw.hpp"
 #include "Conversions.hpp"
 #include "FunctorErrors.hpp"
+#include "Superellipsoid.hpp"
 #include <lib/pyutil/gil.hpp>
 #include <core/Clump.hpp>
 #include <core/InteractionLoop.hpp>
@@ -525,11 +526,31 @@ namespace {
 	}
 }
 
+namespace {
+	// A stride that its collider no longer watches (removed from O.engines, or dead) ends here: the facet functors stop
+	// setting pairs aside and those they set aside are set back (FacetColliderInfo).
+	void endUnwatchedStrides(Scene& scene)
+	{
+		bool unwatched = false;
+		for (const auto& engine : scene.engines)
+			if (const auto* loop = dynamic_cast<const InteractionLoop*>(engine.get()))
+				for (const auto& f : loop->geomDispatcher->functors) {
+					auto* facetFunctor = dynamic_cast<FacetColliderInfo*>(f.get());
+					if (facetFunctor && facetFunctor->strideWakesPairs && facetFunctor->strideStep != scene.iter) {
+						facetFunctor->strideWakesPairs = false;
+						unwatched                      = true;
+					}
+				}
+		if (unwatched) wakeSetAsidePairs(scene);
+	}
+}
+
 IntrCallback::FuncPtr ContactRecorder::stepInit()
 {
+	endUnwatchedStrides(*scene);
 	const auto laws = superellipsoidLaws(*scene);
-	// the previous loop's laws say whether it met a recorded contact; without a record of the previous step in this
-	// process (the first step, after O.load) the pass is made anyway
+	// the previous loop's laws say whether it met a clump member's contact; without a record of the previous step in
+	// this process (the first step, after O.load) the pass is made anyway
 	bool scan = lastIter != scene->iter - 1;
 	for (auto* law : laws)
 		scan = law->metClumpContact.exchange(false) || scan;
