@@ -24,8 +24,8 @@ drum ``angleOfRepose``), per aspect ratio and clump model the deviation of the m
 and in pooled seed scatter and the model's cost per simulated second relative to the super-ellipsoid, from
 ``--costs FILE`` (the JSON of ``scripts/bench/bench_study.py``: paired windows on the study's saved scenes, not the
 study's wall times); then the take-away sentences -- the fewest spheres within 1 % of the super-ellipsoid, and within
-one pooled seed standard deviation, at aspect 2 and at every aspect ratio other than 1, with their cost ratios --
-beside the paper's conclusion; with costs also ``study-<scenario>-accuracy.png`` (|deviation| in % and in scatter
+one pooled seed standard deviation, at aspect 2 and at every aspect ratio other than 1, with their cost ratios, and
+the seed scatter at aspect 2 in % (whether three seeds resolve 1 % there) -- beside the paper's conclusion; with costs also ``study-<scenario>-accuracy.png`` (|deviation| in % and in scatter
 against the cost ratio, log axes, marker per model, colour per aspect ratio, lines at 1 % and 1 sd).
 
     /usr/bin/python3 scripts/compare.py out/study/packing --study --costs bench_study.json --out out/study/packing/compare
@@ -421,8 +421,8 @@ def loadCosts(path):
 
 def accuracyRows(rows, costs=None):
 	"""Per test with a MAIN_QUANTITY, aspect ratio and clump model: the deviation of the main quantity's mean from se's in
-	per cent of |se| and in pooled seed scatter, and the model's cost ratio to se from `costs` (loadCosts; None
-	without)."""
+	per cent of |se| and in pooled seed scatter, that pooled scatter in per cent of |se| (None with one seed of each),
+	and the model's cost ratio to se from `costs` (loadCosts; None without)."""
 	costs = costs or {}
 	lookup = {(r['scenario'], r['aspect'], r['model'], r['quantity']): r for r in rows}
 	result = []
@@ -434,6 +434,7 @@ def accuracyRows(rows, costs=None):
 		if se is None or not se['mean']:
 			continue
 		cost = costs.get((row['scenario'], round(float(row['aspect']), 6), row['model']), {})
+		pooled = _pooledScatter(se['sd'], row['sd'])
 		result.append(
 		        dict(
 		                scenario=row['scenario'],
@@ -445,6 +446,7 @@ def accuracyRows(rows, costs=None):
 		                mean=row['mean'],
 		                deviationPercent=100.0 * (row['mean'] - se['mean']) / abs(se['mean']),
 		                deviationInScatter=row['deviationInScatter'],
+		                scatterPercent=None if pooled is None else 100.0 * pooled / abs(se['mean']),
 		                costRatio=cost.get('ratio'),
 		                costRange=cost.get('range')
 		        )
@@ -507,10 +509,25 @@ def _acrossPhrase(accuracy, aspects, measure, limit, unit, criterion):
 	)
 
 
+def _resolutionSentence(candidates, aspect):
+	"""Whether the seeds resolve TOLERANCE_PERCENT at `aspect`: the range of the pooled seed scatter in % of se over the
+	clump models there, and when it exceeds the tolerance, that the per-cent criterion is within the noise."""
+	scatters = [r['scatterPercent'] for r in candidates if r['scatterPercent'] is not None]
+	if not scatters:
+		return None
+	low, high = min(scatters), max(scatters)
+	span = '%.2g' % low if '%.2g' % low == '%.2g' % high else '%.2g-%.2g' % (low, high)
+	text = "The pooled seed sd at aspect %g is %s %% of the super-ellipsoid's" % (aspect, span)
+	if low > TOLERANCE_PERCENT:
+		return text + ", more than the %g %% asked: these seeds do not resolve the per-cent criterion there, read the scatter one." % TOLERANCE_PERCENT
+	return text + "."
+
+
 def takeAways(accuracy, scenarioName, aspect=2.0):
 	"""The sentences a user takes away for one test: the fewest spheres within TOLERANCE_PERCENT of se, and within
 	SCATTER_UNITS pooled seed standard deviations, at `aspect` and at every aspect ratio other than 1 (where the
-	one-sphere clump is the only clump), each with its cost ratio."""
+	one-sphere clump is the only clump), each with its cost ratio; and how large the seed scatter is at `aspect`
+	against TOLERANCE_PERCENT (_resolutionSentence)."""
 	rows = [r for r in accuracy if r['scenario'] == scenarioName]
 	if not rows:
 		return []
@@ -522,6 +539,9 @@ def takeAways(accuracy, scenarioName, aspect=2.0):
 	if atAspect:
 		phrases = [_atAspectPhrase(atAspect, measure, limit, unit, criterion, aspect) for criterion, measure, limit, unit in (percent, scatter)]
 		sentences.append("%s (%s): %s; %s." % (scenarioName, quantity, phrases[0], phrases[1]))
+		resolution = _resolutionSentence(atAspect, aspect)
+		if resolution:
+			sentences.append(resolution)
 	aspects = sorted({r['aspect'] for r in rows if r['aspect'] != 1.0})
 	if len(aspects) > 1:
 		phrases = [_acrossPhrase(rows, aspects, measure, limit, unit, criterion) for criterion, measure, limit, unit in (percent, scatter)]

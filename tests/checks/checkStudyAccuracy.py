@@ -1,10 +1,11 @@
 # -*- coding: utf-8
 # compare.py --study --costs: the accuracy-against-cost table of study.md and its take-away sentences, on synthetic
 # result.json files (three tests, four aspect ratios, se and clumps of 1-9 spheres, seeds 1-3; the hopper's 9-sphere
-# clumps at one seed) and a synthetic cost JSON of bench_study.py's layout with known ratios. Every number of the
-# table (deviation in % and in pooled seed scatter, cost ratio and range) and the fewest spheres of each sentence are
-# computed here independently from the synthetic values; the drum has no costs, so its cells say '-' and it gets no
-# figure, while the packing and hopper figures are written when matplotlib is there.
+# clumps at one seed) and a synthetic cost JSON of bench_study.py's layout with known ratios. Every number of the table
+# (deviation in % and in pooled seed scatter, cost ratio and range), the fewest spheres of each sentence and the seed
+# scatter at aspect 2 (whether it resolves 1 %) are computed here independently from the synthetic values; the drum has
+# no costs, so its cells say '-' and it gets no figure, while the packing and hopper figures are written when matplotlib
+# is there.
 #   from the repository root: PYTHONPATH=py yade -n -x tests/checks/checkStudyAccuracy.py
 import json
 import math
@@ -129,8 +130,8 @@ def meanSd(values):
 
 
 def expectedRows(test):
-	"""{(aspect, spheres): (deviation %, deviation in pooled scatter, cost ratio or None, range or None)}, computed from
-	the synthetic values written for `test`."""
+	"""{(aspect, spheres): (deviation %, deviation in pooled scatter, cost ratio or None, range or None, pooled scatter
+	in % of se)}, computed from the synthetic values written for `test`."""
 	quantity, se, offsets, deviations, seedsOf = TESTS[test]
 	seMean, seSd = meanSd([se + o for o in offsets])
 	rows = {}
@@ -142,7 +143,7 @@ def expectedRows(test):
 			known = [x for x in (seSd, sd) if x is not None]
 			scatter = math.sqrt(sum(x * x for x in known) / len(known))
 			cost = costRatio(spheres, aspect) if test != 'drum' else (None, None)
-			rows[(aspect, spheres)] = (100 * (mean - seMean) / abs(seMean), (mean - seMean) / scatter, cost[0], cost[1])
+			rows[(aspect, spheres)] = (100 * (mean - seMean) / abs(seMean), (mean - seMean) / scatter, cost[0], cost[1], 100 * scatter / abs(seMean))
 	return rows
 
 
@@ -217,7 +218,7 @@ def checkStudyAccuracy():
 		check(block.startswith('### %s: %s' % (test, TESTS[test][0])), "the %s section names no %s:\n%s" % (test, TESTS[test][0], block[:300]))
 		cells = parseTable(block)
 		expected = expectedRows(test)
-		for (aspect, spheres), (percent, scatter, ratio, spread) in expected.items():
+		for (aspect, spheres), (percent, scatter, ratio, spread, _) in expected.items():
 			cell = cells.get((aspect, 'ms-%d' % spheres))
 			match = CELL.match(cell or '')
 			check(match is not None, "%s aspect %g ms-%d: cell %r is not 'dev %% [scatter], ratio x (range)'" % (test, aspect, spheres, cell))
@@ -242,9 +243,14 @@ def checkStudyAccuracy():
 		check(not extra, "%s: cells for models not run: %r" % (test, extra))
 		sentences = [line[2:] for line in block.splitlines() if line.startswith('- ')]
 		check(
-		        len(sentences) == 3 and sentences[2].startswith('You & Zhao (2018)'),
-		        "%s: not two take-aways and the paper's conclusion:\n%s" % (test, block)
+		        len(sentences) == 4 and sentences[3].startswith('You & Zhao (2018)'),
+		        "%s: not two take-aways, the seed scatter and the paper's conclusion:\n%s" % (test, block)
 		)
+		scatters = [expected[k][4] for k in expected if k[0] == 2.0]
+		low, high = '%.2g' % min(scatters), '%.2g' % max(scatters)
+		resolution = "The pooled seed sd at aspect 2 is %s %% of the super-ellipsoid's" % (low if low == high else low + '-' + high)
+		resolution += ", more than the 1 % asked" if min(scatters) > TOLERANCE else "."
+		check(sentences[1].startswith(resolution), "%s: the seed-scatter sentence is not %r:\n%s" % (test, resolution, sentences[1]))
 		for column, criterion, unit in ((0, '1 % of the super-ellipsoid', '%'), (1, '1 pooled seed sd of the super-ellipsoid', 'sd')):
 			limit = TOLERANCE if column == 0 else 1.0
 			n = fewest(expected, [2.0], column, limit)
@@ -268,8 +274,8 @@ def checkStudyAccuracy():
 				phrase = 'within %s at every one you need %d spheres (worst %+.2f %s at aspect %g)' % (
 				        criterion, n, expected[(worst, n)][column], unit, worst
 				)
-			check(phrase in sentences[1], "%s: the across-aspects take-away lacks %r:\n%s" % (test, phrase, sentences[1]))
-		print("checkStudyAccuracy: %s: %s" % (test, ' '.join(sentences[:2])))
+			check(phrase in sentences[2], "%s: the across-aspects take-away lacks %r:\n%s" % (test, phrase, sentences[2]))
+		print("checkStudyAccuracy: %s: %s" % (test, ' '.join(sentences[:3])))
 	check(compared == sum(len(expectedRows(t)) for t in TESTS), "compared %d cells" % compared)
 	figures = {test: os.path.join(folder, 'compare', 'study-%s-accuracy.png' % test) for test in TESTS}
 	if 'plots skipped' in output:
@@ -278,7 +284,7 @@ def checkStudyAccuracy():
 		for test in ('packing', 'hopper'):
 			check(os.path.isfile(figures[test]) and os.path.getsize(figures[test]) > 10000, "no figure %s" % figures[test])
 		check(not os.path.exists(figures['drum']), "a drum accuracy figure without costs: %s" % figures['drum'])
-	print("checkStudyAccuracy: %d table cells and 12 take-aways agree with the synthetic values (%s)" % (compared, folder))
+	print("checkStudyAccuracy: %d table cells and 15 take-aways agree with the synthetic values (%s)" % (compared, folder))
 
 
 checkStudyAccuracy()
