@@ -143,7 +143,8 @@ def expectedRows(test):
 			known = [x for x in (seSd, sd) if x is not None]
 			scatter = math.sqrt(sum(x * x for x in known) / len(known))
 			cost = costRatio(spheres, aspect) if test != 'drum' else (None, None)
-			rows[(aspect, spheres)] = (100 * (mean - seMean) / abs(seMean), (mean - seMean) / scatter, cost[0], cost[1], 100 * scatter / abs(seMean))
+			deviation = mean - seMean
+			rows[(aspect, spheres)] = (100 * deviation / abs(seMean), deviation / scatter, cost[0], cost[1], 100 * scatter / abs(seMean))
 	return rows
 
 
