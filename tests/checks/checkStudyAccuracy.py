@@ -143,8 +143,8 @@ def expectedRows(test):
 			known = [x for x in (seSd, sd) if x is not None]
 			scatter = math.sqrt(sum(x * x for x in known) / len(known))
 			cost = costRatio(spheres, aspect) if test != 'drum' else (None, None)
-			deviation = mean - seMean
-			rows[(aspect, spheres)] = (100 * deviation / abs(seMean), deviation / scatter, cost[0], cost[1], 100 * scatter / abs(seMean))
+			difference = mean - seMean
+			rows[(aspect, spheres)] = (100 * difference / abs(seMean), difference / scatter, cost[0], cost[1], 100 * scatter / abs(seMean))
 	return rows
 
 
