@@ -19,11 +19,12 @@ namespace deepref {
 
 using namespace sqmath;
 
-// Gauge in body B of the point of A's surface on the ray along d (A's local frame).
+// Gauge in body B of the point of A's surface on the ray along d from A's octant origin (A's local frame; the centre
+// for an ordinary super-ellipsoid), where the gauge is homogeneous.
 struct GaugeOnSurface {
 	const ShapeParams &a, &b;
 	Pose               pa, pb;
-	Vec3               surface(const Vec3& d) const { return d / gauge(a, d); }
+	Vec3               surface(const Vec3& d) const { return a.octantOrigin + d / gauge(a, a.octantOrigin + d); }
 	double             operator()(const Vec3& d) const
 	{
 		const Vec3 global = pa.position + pa.orientation * surface(d);
@@ -81,23 +82,25 @@ inline SurfaceMinimum refine(const GaugeOnSurface& f, const Vec3& d0, double h)
 }
 
 // Minimum over A's surface of B's gauge: the rays through a lattice of spacing ~ smallest half-length / perSmallest on
-// the faces of A's bounding box, then Nelder-Mead from the `starts` lowest samples at least 3 spacings apart (G on a
+// the faces of A's bounding box (each side's half-lengths about the octant origin), then Nelder-Mead from the `starts` lowest samples at least 3 spacings apart (G on a
 // surface may have several local minima: corners, faces, the far side).
 inline SurfaceMinimum surfaceMinimum(const ShapeParams& a, const Pose& pa, const ShapeParams& b, const Pose& pb, int perSmallest = 8, int starts = 4)
 {
 	const GaugeOnSurface                 f { a, b, pa, pb };
-	const double                         spacing = a.halfLengths.minCoeff() / perSmallest;
+	const double                         spacing = smallestHalfLength(a) / perSmallest;
+	const Vec3                           up = a.halfLengths, down = negativeSideHalfLengths(a), width = up + down;
+	const auto                           scaled = [&](int axis, double t) { return t * (t < 0 ? down : up)[axis]; }; // t in [-1, 1]
 	std::vector<std::pair<double, Vec3>> samples;
 	for (int axis = 0; axis < 3; ++axis) {
 		const int i = (axis + 1) % 3, j = (axis + 2) % 3;
-		const int ni = int(std::ceil(2 * a.halfLengths[i] / spacing)), nj = int(std::ceil(2 * a.halfLengths[j] / spacing));
+		const int ni = int(std::ceil(width[i] / spacing)), nj = int(std::ceil(width[j] / spacing));
 		for (const double side : { -1.0, 1.0 })
 			for (int ki = 0; ki <= ni; ++ki)
 				for (int kj = 0; kj <= nj; ++kj) {
 					Vec3 d;
-					d[axis] = side * a.halfLengths[axis];
-					d[i]    = (-1 + 2.0 * ki / ni) * a.halfLengths[i];
-					d[j]    = (-1 + 2.0 * kj / nj) * a.halfLengths[j];
+					d[axis] = scaled(axis, side);
+					d[i]    = scaled(i, -1 + 2.0 * ki / ni);
+					d[j]    = scaled(j, -1 + 2.0 * kj / nj);
 					samples.emplace_back(f(d), d);
 				}
 	}

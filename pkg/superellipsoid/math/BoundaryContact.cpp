@@ -1,10 +1,12 @@
 // Contact of a super-ellipsoid with planes, triangles and boxes, see BoundaryContact.hpp.
 #include "BoundaryContact.hpp"
+#include "ContactInternals.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace sqmath {
+using namespace detail;
 
 namespace {
 
@@ -89,6 +91,10 @@ namespace {
 
 ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const Vec3& v0, const Vec3& v1, const Vec3& v2, unsigned coplanarEdges)
 {
+	if (hasOctantOffset(s)) { // scaled towards the centre below: from the octant origin, where the gauge is homogeneous
+		const OctantCentred c = octantCentred(s, p);
+		return superellipsoidTriangle(c.shape, c.pose, v0, v1, v2, coplanarEdges);
+	}
 	// Q = the triangle point deepest in the particle = minimiser of the convex psi over the triangle. The minimiser over
 	// the triangle's plane is the support point scaled towards the centre; when it falls outside the triangle, Q lies
 	// on an edge (or vertex) whose opposite barycentric coordinate is negative there.
@@ -135,7 +141,7 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 
 	const Vec3   local[3]  = { R.transpose() * (v0 - c), R.transpose() * (v1 - c), R.transpose() * (v2 - c) };
 	const Vec3   localMin  = R.transpose() * (planeMin - c);
-	const double tolLength = 1e-10 * s.halfLengths.minCoeff();
+	const double tolLength = 1e-10 * smallestHalfLength(s);
 	Vec3         best      = Vec3::Zero();
 	double       bestGauge = std::numeric_limits<double>::infinity();
 	unsigned     bestEdges = 0; // bit k: best lies on the edge opposite vertex k
@@ -166,9 +172,9 @@ ContactPoint superellipsoidTriangle(const ShapeParams& s, const Pose& p, const V
 }
 
 namespace {
-	// Plane contact through the box face of least penetration (face offset minus the particle's extent along the face
-	// normal: support function, the shape being centrally symmetric). For a particle centre inside the box, where no
-	// deepest point describes the contact.
+	// Plane contact through the box face of least penetration (face offset plus the particle's extent into the box
+	// through that face, from the support function). For a particle centre inside the box, where no deepest point
+	// describes the contact.
 	ContactPoint leastPenetratedFace(const ShapeParams& s, const Pose& p, const Vec3& boxCentre, const Mat3& B, const Mat3& R, const Vec3& half)
 	{
 		const Vec3 offset     = B.transpose() * (p.position - boxCentre);
@@ -176,9 +182,9 @@ namespace {
 		Vec3       faceNormal = B.col(2);
 		double     faceOffset = half[2];
 		for (int k = 0; k < 3; ++k) {
-			const Vec3   axis  = B.col(k);
-			const double reach = supportValue(s, R.transpose() * axis);
+			const Vec3 axis = B.col(k);
 			for (const double sign : { 1.0, -1.0 }) {
+				const double reach       = supportValue(s, R.transpose() * (-sign * axis));
 				const double penetration = half[k] + reach - sign * offset[k];
 				if (penetration < least) {
 					least      = penetration;
@@ -238,11 +244,15 @@ ContactPoint superellipsoidBox(const ShapeParams& s, const Pose& p, const Vec3& 
 	// and the contact is exactly the plane contact. Otherwise each of these faces has its minimiser on one of its edges
 	// towards that point, and Q is the deepest of them: an edge or corner contact, continuous with the face contact
 	// (where the plane's minimiser reaches the edge both are the same point), and a gap when the edge is out of reach.
+	if (hasOctantOffset(s)) { // as for a triangle
+		const OctantCentred c = octantCentred(s, p);
+		return superellipsoidBox(c.shape, c.pose, boxCentre, boxOrientation, boxHalfExtents);
+	}
 	const Mat3   B          = boxOrientation.toRotationMatrix();
 	const Mat3   R          = p.orientation.toRotationMatrix();
 	const Vec3   centre     = B.transpose() * (p.position - boxCentre);                                // particle centre, box frame
 	const auto   toParticle = [&](const Vec3& x) { return Vec3(R.transpose() * (B * (x - centre))); }; // box frame -> particle frame
-	const double tolLength  = 1e-10 * s.halfLengths.minCoeff();
+	const double tolLength  = 1e-10 * smallestHalfLength(s);
 	Vec3         best       = Vec3::Zero();
 	double       bestGauge  = std::numeric_limits<double>::infinity();
 	Vec3         bestNormal = B.col(2);

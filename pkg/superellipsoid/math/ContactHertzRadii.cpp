@@ -40,8 +40,9 @@ HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& 
 		const ShapeParams& s = *bodies[b]->shape;
 		local[b]             = bodies[b]->rotation.transpose() * T;
 		K += surfaceCurvature(*bodies[b], local[b]);
-		bounds += local[b].transpose() * s.halfLengths.cwiseAbs2().cwiseInverse().asDiagonal() * local[b];
-		smallest = std::min(smallest, s.halfLengths.minCoeff());
+		const Vec3 half = octantHalfLengths(s, bodies[b]->localPoint - s.octantOrigin); // of the contact's octant
+		bounds += local[b].transpose() * half.cwiseAbs2().cwiseInverse().asDiagonal() * local[b];
+		smallest = std::min(smallest, smallestHalfLength(s));
 	}
 	K(0, 1) = K(1, 0) = 0.5 * (K(0, 1) + K(1, 0));
 	// Principal directions of K, made definite where K is (nearly) isotropic, e.g. flat, by a bound-sized term along the
@@ -50,7 +51,7 @@ HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& 
 	Mat2 definite  = K + depth * bounds;
 	definite(0, 1) = definite(1, 0) = 0.5 * (definite(0, 1) + definite(1, 0));
 	const Mat2 principal            = symmetricEigenvectors(definite, symmetricEigenvalues(definite));
-	// A particle's extent along any direction is at least its smallest half-length (it holds the inscribed sphere), so
+	// A particle's half-width along any direction is at least its smallest half-length (it holds the inscribed sphere), so
 	// the bound depth / w^2 cannot act where k >= depth / smallest^2: the support extents are only needed on flat parts.
 	double k[2], width[2];
 	for (int i = 0; i < 2; ++i) {
@@ -59,7 +60,7 @@ HertzRadii contactHertzRadii(const ContactSurface& body1, const ContactSurface& 
 		width[i]     = std::numeric_limits<double>::infinity();
 		if (k[i] * smallest * smallest >= depth) continue;
 		for (int b = 0; b < 2; ++b)
-			if (bodies[b]->shape) width[i] = std::min(width[i], supportValue(*bodies[b]->shape, local[b] * v));
+			if (bodies[b]->shape) width[i] = std::min(width[i], halfWidth(*bodies[b]->shape, local[b] * v));
 	}
 	HertzRadii r = ellipticalHertz(k[0], k[1], depth, width[0], width[1]);
 	if (r.forceRadius < minRadius) {

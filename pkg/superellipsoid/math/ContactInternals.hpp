@@ -1,7 +1,7 @@
 // Small helpers that several contact files share (PairContact, ContactRejection, ContactHertzRadii); not part of the
 // interface: included by those .cpp files only.
 #pragma once
-#include "SuperellipsoidGeometry.hpp"
+#include "ContactPoint.hpp"
 #include <cmath>
 
 namespace sqmath {
@@ -44,8 +44,23 @@ namespace detail {
 	// Direction of the ray from the centre through x; the centre itself has none, any direction will do there.
 	inline Vec3 rayThrough(const Vec3& x) { return x.squaredNorm() > 0 ? x : Vec3::UnitX(); }
 
-	// Extent of a placed, centrally symmetric shape along the unit (global) axis u, from its centre.
+	// Extent of a placed shape along the unit (global) axis u, from its centre of mass.
 	inline double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u) { return supportValue(s, orientation.conjugate() * u); }
+
+	// A placed poly-super-ellipsoid seen from its octant origin (shape.octantOrigin zero, pose at that origin), where the
+	// gauge is homogeneous: the contact solvers, which project points along rays from the centre, work on this.
+	struct OctantCentred {
+		ShapeParams shape;
+		Pose        pose;
+	};
+
+	inline OctantCentred octantCentred(const ShapeParams& s, const Pose& p)
+	{
+		OctantCentred c { s, p };
+		c.shape.octantOrigin = Vec3::Zero();
+		c.pose.position      = p.position + p.orientation * s.octantOrigin;
+		return c;
+	}
 
 } // namespace detail
 } // namespace sqmath

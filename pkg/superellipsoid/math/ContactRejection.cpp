@@ -7,26 +7,44 @@ namespace sqmath {
 using namespace detail;
 
 namespace {
-	// Radius of a sphere about the centre enclosing the shape enlarged to the box of half-extents e: e's largest
-	// component for an ellipsoid (whose enlarged box holds it with margin to spare), else the box's corner.
-	double enclosingRadius(const ShapeParams& s, const Vec3& e) { return s.s1 == 2 && s.s2 == 2 ? e.maxCoeff() : e.norm(); }
-
-	// Whether the unit axis u separates the two shapes (exact: support functions).
-	bool separatedAlong(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& u, double margin)
+	[[gnu::noinline]] Vec3 polyEnclosingBox(const ShapeParams& s)
 	{
-		return std::abs((p2.position - p1.position).dot(u)) > extentAlong(s1, p1.orientation, u) + extentAlong(s2, p2.orientation, u) + 2 * margin;
+		return (s.halfLengths + s.octantOrigin).cwiseMax(negativeSideHalfLengths(s) - s.octantOrigin);
+	}
+
+	// Radius of a sphere about the centre enclosing the shape enlarged to the box of half-extents e: e's largest
+	// component for a mirror-symmetric ellipsoid (whose enlarged box holds it with margin to spare), else the box's corner.
+	double enclosingRadius(const ShapeParams& s, const Vec3& e, bool ordinary) { return ordinary && s.s1 == 2 && s.s2 == 2 ? e.maxCoeff() : e.norm(); }
+
+	// Half-extents of the box about the centre of mass, along the body axes, that holds the shape enlarged by margin:
+	// each axis' farther side from there.
+	Vec3 enclosingBox(const ShapeParams& s, double margin, bool ordinary)
+	{
+		if (ordinary) return s.halfLengths.array() + margin;
+		return polyEnclosingBox(s).array() + margin;
+	}
+
+	// Whether the unit axis u separates the two shapes (exact: support functions, each towards the other).
+	bool separatedAlong(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, const Vec3& u, double margin, bool ordinary)
+	{
+		const double along = (p2.position - p1.position).dot(u);
+		if (ordinary) // centrally symmetric: either sign of u
+			return std::abs(along) > extentAlong(s1, p1.orientation, u) + extentAlong(s2, p2.orientation, u) + 2 * margin;
+		const Vec3 v = along < 0 ? Vec3(-u) : u; // from body 1 towards body 2
+		return std::abs(along) > extentAlong(s1, p1.orientation, v) + extentAlong(s2, p2.orientation, -v) + 2 * margin;
 	}
 }
 
 bool mayOverlap(const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, double margin, const Vec3& hintAxis)
 {
-	// The shape lies in its box (|x_i| <= halfLength_i for s >= 2): test enclosing spheres, the exact extents along the
-	// centre line and the hint, then the 15 separating axes of the two oriented boxes.
-	const Vec3 e1 = s1.halfLengths.array() + margin, e2 = s2.halfLengths.array() + margin;
+	// The shape lies in its box (|x_i| <= halfLength_i for s >= 2, each side's about the octant origin): test enclosing
+	// spheres, the exact extents along the centre line and the hint, then the 15 separating axes of the two oriented boxes.
+	const bool ordinary1 = isOrdinary(s1), ordinary2 = isOrdinary(s2), ordinary = ordinary1 && ordinary2;
+	const Vec3 e1 = enclosingBox(s1, margin, ordinary1), e2 = enclosingBox(s2, margin, ordinary2);
 	const Vec3 d = p2.position - p1.position;
-	if (d.norm() > enclosingRadius(s1, e1) + enclosingRadius(s2, e2)) return false;
-	if (d.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, d.normalized(), margin)) return false;
-	if (hintAxis.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, hintAxis.normalized(), margin)) return false;
+	if (d.norm() > enclosingRadius(s1, e1, ordinary1) + enclosingRadius(s2, e2, ordinary2)) return false;
+	if (d.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, d.normalized(), margin, ordinary)) return false;
+	if (hintAxis.squaredNorm() > 0 && separatedAlong(s1, p1, s2, p2, hintAxis.normalized(), margin, ordinary)) return false;
 	const Mat3 R1 = p1.orientation.toRotationMatrix();
 	const Mat3 R  = R1.transpose() * p2.orientation.toRotationMatrix(); // box 2's axes in box 1's frame
 	const Vec3 t  = R1.transpose() * d;

@@ -44,11 +44,12 @@ namespace {
 		return ray / gauge(s, ray);
 	}
 
-	// Whether the local point x is inside the shape. The gauge lies between the max-norm and the 2-norm of x / halfLengths
-	// (index >= 2), which settles most cases without evaluating it.
+	// Whether the local point x is inside the shape. The gauge lies between the max-norm and the 2-norm of u, the
+	// octant's scaled coordinates (index >= 2), which settles most cases without evaluating it.
 	bool isInside(const ShapeParams& s, const Vec3& x)
 	{
-		const Vec3 u = x.cwiseQuotient(s.halfLengths);
+		const Vec3 y = isOrdinary(s) ? x : Vec3(x - s.octantOrigin);
+		const Vec3 u = y.cwiseQuotient(isOrdinary(s) ? s.halfLengths : octantHalfLengths(s, y));
 		if (u.cwiseAbs().maxCoeff() >= 1) return false;
 		return u.squaredNorm() < 1 || gauge(s, x) < 1;
 	}
@@ -182,7 +183,7 @@ namespace {
 	        double                tolLength,
 	        const SolverSettings& settings)
 	{
-		const double maxStep = a.halfLengths.maxCoeff();
+		const double maxStep = largestHalfLength(a);
 		DeepestPoint r;
 		PotentialsAt p = potentialsOnRay(a, b, toB, rayThrough(guess));
 		while (r.iterations < settings.maxIterations && p.finite()) {
@@ -195,7 +196,7 @@ namespace {
 			if (isConverged(p, s, tolLength, settings.relativeTolerance, warm && r.iterations == 1)) {
 				// Converged on the normal and depth while the step is still long (flat faces): the current point is on
 				// the surface and as deep as any within tolerance; such a step is not to be trusted to second order.
-				if (s.step.norm() > std::sqrt(settings.relativeTolerance) * a.halfLengths.minCoeff()) {
+				if (s.step.norm() > std::sqrt(settings.relativeTolerance) * smallestHalfLength(a)) {
 					r.converged = true;
 					return r;
 				}
@@ -225,7 +226,8 @@ namespace {
 			for (int j = -1; j <= 1; ++j)
 				for (int k = -1; k <= 1; ++k)
 					if (i || j || k) {
-						const Vec3 x = radialProjection(a, Vec3(i, j, k).cwiseProduct(a.halfLengths));
+						const Vec3 corner(i, j, k);
+						const Vec3 x = radialProjection(a, corner.cwiseProduct(octantHalfLengths(a, corner)));
 						grid.emplace_back(gauge(b, toB.rotation * x + toB.offset), x);
 					}
 		const int kept = 2; // the two lowest: at a crossing of long bodies, the corner and end-face centre nearest the other
@@ -295,13 +297,35 @@ namespace {
 
 } // namespace
 
+namespace {
+	// superellipsoidPair for poly-super-ellipsoids: solved from the octant origins, the warm start's points moved there.
+	[[gnu::noinline]] ContactPoint octantCentredPair(
+	        const ShapeParams&    s1,
+	        const Pose&           p1,
+	        const ShapeParams&    s2,
+	        const Pose&           p2,
+	        PairWarmStart&        warm,
+	        const SolverSettings& settings,
+	        const Vec3&           hintAxis)
+	{
+		const OctantCentred c1 = octantCentred(s1, p1), c2 = octantCentred(s2, p2);
+		warm.local1 -= s1.octantOrigin;
+		warm.local2 -= s2.octantOrigin;
+		const ContactPoint c = superellipsoidPair(c1.shape, c1.pose, c2.shape, c2.pose, warm, settings, hintAxis);
+		warm.local1 += s1.octantOrigin;
+		warm.local2 += s2.octantOrigin;
+		return c;
+	}
+}
+
 ContactPoint superellipsoidPair(
         const ShapeParams& s1, const Pose& p1, const ShapeParams& s2, const Pose& p2, PairWarmStart& warm, const SolverSettings& settings, const Vec3& hintAxis)
 {
+	if (hasOctantOffset(s1) || hasOctantOffset(s2)) return octantCentredPair(s1, p1, s2, p2, warm, settings, hintAxis);
 	const Mat3          R1 = p1.orientation.toRotationMatrix(), R2 = p2.orientation.toRotationMatrix();
 	const RelativeFrame to2 { R2.transpose() * R1, R2.transpose() * (p1.position - p2.position) };
 	const RelativeFrame to1 { to2.rotation.transpose(), R1.transpose() * (p2.position - p1.position) };
-	const double        tolLength = settings.relativeTolerance * std::min(s1.halfLengths.minCoeff(), s2.halfLengths.minCoeff());
+	const double        tolLength = settings.relativeTolerance * std::min(smallestHalfLength(s1), smallestHalfLength(s2));
 
 	// New contacts: P1 from the centre line; P2 from P1, which is close to it unless the overlap is deep.
 	// Failed starts are retried (see deepestPoint), towards body 2 along the hint axis for P1 and away from it for P2.
@@ -345,22 +369,23 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 		for (int j = 0; j < 3; ++j)
 			axes.push_back(R1.col(i).cross(R2.col(j)));
 	}
-	// Along each axis: the overlap of the two extents (sum of the support extents minus the centre distance) and the
-	// middle of their common part (of the gap when apart). The contact point fits these middles by least squares, the
+	// Along each axis: the overlap of the two extents (body 1's towards body 2 plus body 2's towards body 1, minus the
+	// centre distance) and the middle of their common part (of the gap when apart). The contact point fits these middles by least squares, the
 	// narrow overlaps weighing most: it then sits in the overlap region (at the crossing of two long bodies, not on
 	// their centre line).
-	const double tiny = 1e-6 * std::min(s1.halfLengths.minCoeff(), s2.halfLengths.minCoeff());
+	const double tiny = 1e-6 * std::min(smallestHalfLength(s1), smallestHalfLength(s2));
 	ContactPoint c;
 	c.depth           = std::numeric_limits<double>::infinity();
 	Mat3 normalMatrix = Mat3::Zero();
 	Vec3 rhs          = Vec3::Zero();
 	for (const Vec3& axis : axes) {
 		if (!(axis.norm() > 1e-6)) continue; // none: centres coincide, no hint, parallel axes
-		const Vec3   u  = d.dot(axis) < 0 ? Vec3(-axis.normalized()) : Vec3(axis.normalized());
-		const double r1 = extentAlong(s1, p1.orientation, u), r2 = extentAlong(s2, p2.orientation, u);
+		const Vec3   u   = d.dot(axis) < 0 ? Vec3(-axis.normalized()) : Vec3(axis.normalized());
+		const double up1 = extentAlong(s1, p1.orientation, u), down1 = extentAlong(s1, p1.orientation, -u);
+		const double up2 = extentAlong(s2, p2.orientation, u), down2 = extentAlong(s2, p2.orientation, -u);
 		const double c1 = p1.position.dot(u), c2 = p2.position.dot(u);
-		const double overlap = r1 + r2 - (c2 - c1);
-		const double middle  = 0.5 * (std::max(c1 - r1, c2 - r2) + std::min(c1 + r1, c2 + r2));
+		const double overlap = up1 + down2 - (c2 - c1);
+		const double middle  = 0.5 * (std::max(c1 - down1, c2 - down2) + std::min(c1 + up1, c2 + up2));
 		const double weight  = 1 / (overlap * overlap + tiny * tiny);
 		normalMatrix += weight * u * u.transpose();
 		rhs += weight * middle * u;

@@ -1,9 +1,10 @@
 // Geometry of one super-ellipsoid. Everything is written on the nested norm
-//   G(u) = || ( ||(u1, u2)||_s2 , u3 ) ||_s1 ,  u = (x/a, y/b, z/c),
-// whose unit sphere is the shape. Working with ratios |u_i| / norm (all in [0, 1]) keeps the formulas free of
+//   G(u) = || ( ||(u1, u2)||_s2 , u3 ) ||_s1 ,  u = (y1/a, y2/b, y3/c),  y = x - octantOrigin,
+// whose unit sphere is the shape, a, b, c being the half-lengths of y's octant (a poly-super-ellipsoid's pieces). Working with ratios |u_i| / norm (all in [0, 1]) keeps the formulas free of
 // overflow, 0 * inf and 0 / 0 on the coordinate planes and the z-axis.
 #include "SuperellipsoidGeometry.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -207,26 +208,141 @@ namespace {
 
 	double beta(double x, double y) { return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y)); }
 
+	// ---------------------------------------------------------------- poly-super-ellipsoids as octant pieces
+
+	// A function of a point or direction evaluates a poly-super-ellipsoid's piece that holds it: on its closed octant
+	// about the octant origin the shape is the ordinary super-ellipsoid with that octant's half-lengths.
+
+	// The ordinary super-ellipsoid whose octant on the sides of v's signs is the shape's piece there.
+	ShapeParams pieceToward(const ShapeParams& p, const Vec3& v) { return { octantHalfLengths(p, v), p.s1, p.s2 }; }
+
+	// The body-frame point at y from the octant origin: y itself (signed zeros kept) when that origin is the centre.
+	Vec3 fromOctantOrigin(const ShapeParams& p, const Vec3& y) { return hasOctantOffset(p) ? Vec3(y + p.octantOrigin) : y; }
+
+	// ---------------------------------------------------------------- mass properties
+
+	// Integral of y1^i y2^j y3^k over the first octant of the shape with unit half-lengths: Dirichlet's integral over the
+	// s2-ball's quarter at each height, whose radius is (1 - y3^s1)^(1/s1), then a Beta function along y3.
+	double octantMoment(const ShapeParams& p, int i, int j, int k)
+	{
+		const double planar = (i + j + 2) / p.s2;
+		const double inner  = std::exp(std::lgamma((i + 1) / p.s2) + std::lgamma((j + 1) / p.s2) - std::lgamma(planar + 1)) / (p.s2 * p.s2);
+		return inner * beta((k + 1) / p.s1, (i + j + 2) / p.s1 + 1) / p.s1;
+	}
+
+	// The pieces' volume, centroid (from the octant origin) and second moments about that centroid (integrals of
+	// (y - c)(y - c)^T). Each octant is the unit octant scaled by its half-lengths, so every sum over the eight factorises
+	// into sums per axis over its two sides: sum h, sum sign h^2, sum h^3. The products (i != j) are
+	// (sum sign h_i^2)(sum sign h_j^2)(sum h_k) times the covariance of y_i and y_j over the unit octant, negative:
+	// they vanish only when an axis of the two is symmetric.
+	struct PieceMoments {
+		double volume;
+		Vec3   centroid;
+		Mat3   second;
+	};
+
+	PieceMoments pieceMoments(const ShapeParams& p)
+	{
+		const Vec3   hp = p.halfLengths, hn = negativeSideHalfLengths(p);
+		const Vec3   sum0 = hp + hn, sum1 = hp.cwiseAbs2() - hn.cwiseAbs2(), sum3 = hp.cwiseAbs2().cwiseProduct(hp) + hn.cwiseAbs2().cwiseProduct(hn);
+		const double m0 = octantMoment(p, 0, 0, 0);
+		const Vec3   m1(octantMoment(p, 1, 0, 0), octantMoment(p, 0, 1, 0), octantMoment(p, 0, 0, 1));
+		const Vec3   m2(octantMoment(p, 2, 0, 0), octantMoment(p, 0, 2, 0), octantMoment(p, 0, 0, 2));
+		const Vec3   m11(octantMoment(p, 0, 1, 1), octantMoment(p, 1, 0, 1), octantMoment(p, 1, 1, 0)); // by the missing axis
+		PieceMoments out;
+		out.volume = m0 * sum0.prod();
+		for (int i = 0; i < 3; ++i) {
+			const int j = (i + 1) % 3, k = (i + 2) % 3;
+			out.centroid[i]  = m1[i] * sum1[i] / (m0 * sum0[i]);
+			out.second(i, i) = sum0[j] * sum0[k] * (m2[i] * sum3[i] - m1[i] * m1[i] * sum1[i] * sum1[i] / (m0 * sum0[i]));
+			out.second(j, k) = out.second(k, j) = sum1[j] * sum1[k] * sum0[i] * (m11[i] - m1[j] * m1[k] / m0);
+		}
+		return out;
+	}
+
+	// Principal moments of a mirror-symmetric shape about its axes (closed form).
+	Vec3 symmetricPrincipalInertia(const ShapeParams& p, double density)
+	{
+		const double e1 = 2 / p.s1, e2 = 2 / p.s2;
+		const double a = p.halfLengths[0], b = p.halfLengths[1], c = p.halfLengths[2];
+		const double prefactor = 0.5 * density * a * b * c * e1 * e2;
+		const double planar    = beta(1.5 * e2, e2 / 2) * beta(e1 / 2, 2 * e1 + 1);     // int x^2 (resp. y^2) / a^2 term
+		const double axial     = 4 * beta(e2 / 2, e2 / 2 + 1) * beta(1.5 * e1, e1 + 1); // int z^2 / c^2 term
+		return prefactor * Vec3(b * b * planar + c * c * axial, a * a * planar + c * c * axial, (a * a + b * b) * planar);
+	}
+
+
 } // namespace
+
+namespace {
+	std::string joined(const std::vector<std::string>& errors)
+	{
+		std::string message;
+		for (const std::string& e : errors) {
+			if (e.empty()) continue;
+			if (!message.empty()) message += "; ";
+			message += e;
+		}
+		return message;
+	}
+}
 
 std::string validationError(const Vec3& halfLengths, double s1, double s2)
 {
-	const std::array<std::string, 5> errors { halfLengthError("a", halfLengths[0]),
-		                                  halfLengthError("b", halfLengths[1]),
-		                                  halfLengthError("c", halfLengths[2]),
-		                                  shapeIndexError("s1", s1),
-		                                  shapeIndexError("s2", s2) };
-	std::string                      message;
-	for (const std::string& e : errors) {
-		if (e.empty()) continue;
-		if (!message.empty()) message += "; ";
-		message += e;
+	return joined({ halfLengthError("a", halfLengths[0]),
+	                halfLengthError("b", halfLengths[1]),
+	                halfLengthError("c", halfLengths[2]),
+	                shapeIndexError("s1", s1),
+	                shapeIndexError("s2", s2) });
+}
+
+std::string validationError(const Vec3& halfLengths, const Vec3& negativeHalfLengths, double s1, double s2)
+{
+	return joined({ halfLengthError("along +x", halfLengths[0]),
+	                halfLengthError("along +y", halfLengths[1]),
+	                halfLengthError("along +z", halfLengths[2]),
+	                halfLengthError("along -x", negativeHalfLengths[0]),
+	                halfLengthError("along -y", negativeHalfLengths[1]),
+	                halfLengthError("along -z", negativeHalfLengths[2]),
+	                shapeIndexError("s1", s1),
+	                shapeIndexError("s2", s2) });
+}
+
+ShapeParams polySuperellipsoid(const Vec3& halfLengths, const Vec3& negativeHalfLengths, double s1, double s2)
+{
+	ShapeParams p { halfLengths, s1, s2, negativeHalfLengths };
+	p.octantOrigin = Vec3::Zero() - pieceMoments(p).centroid; // 0 - 0 = +0 on a symmetric axis, as for an ordinary shape
+	return p;
+}
+
+namespace {
+	// A poly-super-ellipsoid's gauge, scaled potential, support point and value: its piece's. Out of line, so that the
+	// ordinary paths, the hottest of the contact solvers, keep their short prologues. The Hessian jumps across the
+	// octants' planes where an index is 2 and the two sides' half-lengths differ.
+	[[gnu::noinline]] double pieceGauge(const ShapeParams& p, const Vec3& x)
+	{
+		const Vec3 y = x - p.octantOrigin;
+		return gauge(pieceToward(p, y), y);
 	}
-	return message;
+
+	[[gnu::noinline]] Potential pieceScaledPotential(const ShapeParams& p, const Vec3& x)
+	{
+		const Vec3 y = x - p.octantOrigin;
+		return scaledPotential(pieceToward(p, y), y);
+	}
+
+	// The maximiser lies in the octant of dir's signs.
+	[[gnu::noinline]] Vec3 pieceSupportPoint(const ShapeParams& p, const Vec3& dir) { return fromOctantOrigin(p, supportPoint(pieceToward(p, dir), dir)); }
+
+	[[gnu::noinline]] double pieceSupportValue(const ShapeParams& p, const Vec3& dir)
+	{
+		return supportValue(pieceToward(p, dir), dir) + dir.dot(p.octantOrigin);
+	}
 }
 
 double gauge(const ShapeParams& p, const Vec3& x)
 {
+	if (!isOrdinary(p)) return pieceGauge(p, x);
 	if (isEllipsoid(p)) return scaledCoordinates(p, x).norm(); // the common case, without the derivatives' ratios
 	return gaugeDerivatives(p, x, false).value;
 }
@@ -235,15 +351,27 @@ double insideOutside(const ShapeParams& p, const Vec3& x) { return std::pow(gaug
 
 Vec3 insideOutsideGradient(const ShapeParams& p, const Vec3& x)
 {
+	if (!isOrdinary(p)) {
+		const Vec3 y = x - p.octantOrigin;
+		return insideOutsideGradient(pieceToward(p, y), y);
+	}
 	// F = G^s1 - 1, so grad F = s1 G^(s1-1) grad G (grad G is bounded; grad F vanishes at the origin).
 	const GaugeDerivatives g = gaugeDerivatives(p, x, false);
 	return p.s1 * std::pow(g.value, p.s1 - 1) * g.gradient;
 }
 
-Vec3 outwardNormal(const ShapeParams& p, const Vec3& x) { return gaugeDerivatives(p, x, false).gradient.normalized(); }
+Vec3 outwardNormal(const ShapeParams& p, const Vec3& x)
+{
+	if (!isOrdinary(p)) {
+		const Vec3 y = x - p.octantOrigin;
+		return outwardNormal(pieceToward(p, y), y);
+	}
+	return gaugeDerivatives(p, x, false).gradient.normalized();
+}
 
 Potential scaledPotential(const ShapeParams& p, const Vec3& x)
 {
+	if (!isOrdinary(p)) return pieceScaledPotential(p, x);
 	const Vec3 invHalf = p.halfLengths.cwiseInverse();
 	if (isEllipsoid(p)) { // hot path: psi = |u|^2 - 1 exactly
 		const Vec3 u = x.cwiseProduct(invHalf);
@@ -262,6 +390,7 @@ Vec3 supportPoint(const ShapeParams& p, const Vec3& dir)
 {
 	// max dir . x = max d' . u over G(u) <= 1 with d' = (a dx, b dy, c dz): Hoelder at the inner level on (d'x, d'y),
 	// then at the outer level on (||(d'x, d'y)||_q2, d'z).
+	if (!isOrdinary(p)) return pieceSupportPoint(p, dir);
 	const Vec3          d     = dir.cwiseProduct(p.halfLengths);
 	const DualMaximizer inner = dualMaximizer(d[0], d[1], p.s2);
 	const DualMaximizer outer = dualMaximizer(inner.dualNorm, d[2], p.s1);
@@ -273,22 +402,38 @@ Vec3 supportPoint(const ShapeParams& p, const Vec3& dir)
 
 double volume(const ShapeParams& p)
 {
+	if (!isMirrorSymmetric(p)) return pieceMoments(p).volume;
 	const double e1 = 2 / p.s1, e2 = 2 / p.s2;
 	return 2 * p.halfLengths.prod() * e1 * e2 * beta(e1 / 2 + 1, e1) * beta(e2 / 2, e2 / 2);
 }
 
-Vec3 principalInertia(const ShapeParams& p, double density)
+Vec3 centroid(const ShapeParams& p) { return isMirrorSymmetric(p) ? Vec3::Zero() : Vec3(p.octantOrigin + pieceMoments(p).centroid); }
+
+Mat3 inertiaTensor(const ShapeParams& p, double density)
 {
-	const double e1 = 2 / p.s1, e2 = 2 / p.s2;
-	const double a = p.halfLengths[0], b = p.halfLengths[1], c = p.halfLengths[2];
-	const double prefactor = 0.5 * density * a * b * c * e1 * e2;
-	const double planar    = beta(1.5 * e2, e2 / 2) * beta(e1 / 2, 2 * e1 + 1);     // int x^2 (resp. y^2) / a^2 term
-	const double axial     = 4 * beta(e2 / 2, e2 / 2 + 1) * beta(1.5 * e1, e1 + 1); // int z^2 / c^2 term
-	return prefactor * Vec3(b * b * planar + c * c * axial, a * a * planar + c * c * axial, (a * a + b * b) * planar);
+	if (isMirrorSymmetric(p)) {
+		const Vec3 moments = symmetricPrincipalInertia(p, density);
+		return moments.asDiagonal();
+	}
+	const Mat3 second = pieceMoments(p).second; // about the centre of mass
+	return density * (second.trace() * Mat3::Identity() - second);
 }
+
+PrincipalInertia principalInertiaAxes(const ShapeParams& p, double density)
+{
+	const Mat3 I = inertiaTensor(p, density);
+	if (I.isDiagonal(0)) return { I.diagonal(), Mat3::Identity() };
+	const Eigen::SelfAdjointEigenSolver<Mat3> eigen(I);
+	Mat3                                      axes = eigen.eigenvectors();
+	if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+	return { eigen.eigenvalues(), axes };
+}
+
+Vec3 principalInertia(const ShapeParams& p, double density) { return principalInertiaAxes(p, density).moments; }
 
 Vec3 surfacePoint(const ShapeParams& p, double eta, double omega)
 {
+	if (!isOrdinary(p)) return fromOctantOrigin(p, surfacePoint(pieceToward(p, Vec3(std::cos(omega), std::sin(omega), std::sin(eta))), eta, omega));
 	const double e1 = 2 / p.s1, e2 = 2 / p.s2;
 	const double ring = signedPow(std::cos(eta), e1);
 	return Vec3(
@@ -297,63 +442,89 @@ Vec3 surfacePoint(const ShapeParams& p, double eta, double omega)
 	        p.halfLengths[2] * signedPow(std::sin(eta), e1));
 }
 
-double boundingRadius(const ShapeParams& p)
-{
-	if (isEllipsoid(p)) return p.halfLengths.maxCoeff() * (1 + 1e-9); // its longest semi-axis, inflated as the search's
-	// Maximise |x|^2 over the first octant of the parametric surface (the shape has all three mirror symmetries):
+namespace {
+	// Largest |x|^2 over one octant of the parametric surface, (eta, omega) in [0, pi/2]^2 mapped to that octant:
 	// coarse grid, then a shrinking pattern search from every grid local maximum (there may be several basins).
-	constexpr int       n       = 16;
-	const double        quarter = std::acos(0.0), cell = quarter / n;
-	auto                radius2 = [&p](double eta, double omega) { return surfacePoint(p, eta, omega).squaredNorm(); };
-	std::vector<double> grid((n + 1) * (n + 1));
-	auto                at = [&grid](int i, int j) -> double& { return grid[i * (n + 1) + j]; };
-	for (int i = 0; i <= n; ++i)
-		for (int j = 0; j <= n; ++j)
-			at(i, j) = radius2(i * cell, j * cell);
+	template <class Radius2> double largestRadius2(const Radius2& radius2)
+	{
+		constexpr int       n       = 16;
+		const double        quarter = std::acos(0.0), cell = quarter / n;
+		std::vector<double> grid((n + 1) * (n + 1));
+		auto                at = [&grid](int i, int j) -> double& { return grid[i * (n + 1) + j]; };
+		for (int i = 0; i <= n; ++i)
+			for (int j = 0; j <= n; ++j)
+				at(i, j) = radius2(i * cell, j * cell);
 
-	double best = 0;
-	for (int i = 0; i <= n; ++i)
-		for (int j = 0; j <= n; ++j) {
-			bool isLocalMax = true;
-			for (int di = -1; di <= 1 && isLocalMax; ++di)
-				for (int dj = -1; dj <= 1; ++dj) {
-					const int ii = i + di, jj = j + dj;
-					if (ii < 0 || ii > n || jj < 0 || jj > n) continue;
-					// ties go to the earlier grid point, so that a plateau is refined once
-					const bool earlier = ii < i || (ii == i && jj < j);
-					if (at(ii, jj) > at(i, j) || (earlier && at(ii, jj) == at(i, j))) {
-						isLocalMax = false;
-						break;
+		double best = 0;
+		for (int i = 0; i <= n; ++i)
+			for (int j = 0; j <= n; ++j) {
+				bool isLocalMax = true;
+				for (int di = -1; di <= 1 && isLocalMax; ++di)
+					for (int dj = -1; dj <= 1; ++dj) {
+						const int ii = i + di, jj = j + dj;
+						if (ii < 0 || ii > n || jj < 0 || jj > n) continue;
+						// ties go to the earlier grid point, so that a plateau is refined once
+						const bool earlier = ii < i || (ii == i && jj < j);
+						if (at(ii, jj) > at(i, j) || (earlier && at(ii, jj) == at(i, j))) {
+							isLocalMax = false;
+							break;
+						}
 					}
-				}
-			if (!isLocalMax) continue;
-			double eta = i * cell, omega = j * cell, value = at(i, j);
-			for (double step = cell; step > 1e-10; step *= 0.5) {
-				bool moved = true;
-				while (moved) {
-					moved = false;
-					for (const Vec2& delta : { Vec2(step, 0), Vec2(-step, 0), Vec2(0, step), Vec2(0, -step) }) {
-						const double e = std::clamp(eta + delta[0], 0.0, quarter), o = std::clamp(omega + delta[1], 0.0, quarter);
-						const double v = radius2(e, o);
-						if (v > value) {
-							eta   = e;
-							omega = o;
-							value = v;
-							moved = true;
+				if (!isLocalMax) continue;
+				double eta = i * cell, omega = j * cell, value = at(i, j);
+				for (double step = cell; step > 1e-10; step *= 0.5) {
+					bool moved = true;
+					while (moved) {
+						moved = false;
+						for (const Vec2& delta : { Vec2(step, 0), Vec2(-step, 0), Vec2(0, step), Vec2(0, -step) }) {
+							const double e = std::clamp(eta + delta[0], 0.0, quarter),
+							             o = std::clamp(omega + delta[1], 0.0, quarter);
+							const double v = radius2(e, o);
+							if (v > value) {
+								eta   = e;
+								omega = o;
+								value = v;
+								moved = true;
+							}
 						}
 					}
 				}
+				best = std::max(best, value);
 			}
-			best = std::max(best, value);
-		}
+		return best;
+	}
+}
+
+double boundingRadius(const ShapeParams& p)
+{
+	const bool symmetric = isMirrorSymmetric(p);
+	if (symmetric && isEllipsoid(p)) return p.halfLengths.maxCoeff() * (1 + 1e-9); // its longest semi-axis, inflated as the search's
+	// The first octant for a mirror-symmetric shape; otherwise all eight, the angles mirrored into each.
+	const double pi   = 2 * std::acos(0.0);
+	double       best = 0;
+	for (int octant = 0; octant < (symmetric ? 1 : 8); ++octant) {
+		const double zSign   = octant & 4 ? -1 : 1;
+		const auto   omegaIn = [octant, pi](double omega) {
+                        const double mirrored = octant & 1 ? pi - omega : omega; // x < 0
+                        return octant & 2 ? -mirrored : mirrored;                // y < 0
+		};
+		best = std::max(best, largestRadius2([&](double eta, double omega) { return surfacePoint(p, zSign * eta, omegaIn(omega)).squaredNorm(); }));
+	}
 	// The search stops at a ~1e-10 rad step around a stationary point: the residual error is far below this inflation.
 	return std::sqrt(best) * (1 + 1e-9);
 }
 
 double supportValue(const ShapeParams& p, const Vec3& dir)
 {
+	if (!isOrdinary(p)) return pieceSupportValue(p, dir);
 	if (isEllipsoid(p)) return dir.cwiseProduct(p.halfLengths).norm(); // the support point's dot product, closed form
 	return dir.dot(supportPoint(p, dir));
+}
+
+double halfWidth(const ShapeParams& p, const Vec3& dir)
+{
+	if (isMirrorSymmetric(p)) return supportValue(p, dir);
+	return 0.5 * (supportValue(p, dir) + supportValue(p, -dir));
 }
 
 Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& directions)
@@ -367,13 +538,18 @@ Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& di
 	return values;
 }
 
-// Central symmetry: the half-extent along global axis k is the support value h(e_k).
-Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation) { return supportValues(p, orientation, Mat3::Identity()); }
+// The half-extent along global axis k is the larger support value of h(e_k) and h(-e_k), the same under mirror symmetry.
+Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation)
+{
+	const Vec3 upper = supportValues(p, orientation, Mat3::Identity());
+	if (isMirrorSymmetric(p)) return upper;
+	return upper.cwiseMax(supportValues(p, orientation, -Mat3::Identity()));
+}
 
 Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions)
 {
 	// K = P H P / |grad psi| at the surface point, with the tangent projector P = I - n n^T: D^T K D = (P D)^T H (P D) /
-	// |grad psi|. Along the ray through x the Hessian of psi = G^2 - 1 is constant and its gradient scales like G, so
+	// |grad psi|. Along the ray from the octant origin through x the Hessian of psi = G^2 - 1 is constant and its gradient scales like G, so
 	// evaluating at x and multiplying by G(x) = sqrt(psi(x) + 1) gives the surface point's value without projecting x.
 	const Potential psi     = scaledPotential(p, x);
 	const double    inverse = 1 / psi.gradient.norm();

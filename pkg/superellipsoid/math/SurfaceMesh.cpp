@@ -11,11 +11,13 @@ namespace {
 
 	using Index3 = std::array<int, 3>;
 
-	// Lattice counts per axis: `subdivisions` along the shortest half-length, the others in proportion, up to twice it
-	// (a flat shape's rim and an elongated one's ends are where the curvature is: they keep the full count).
-	Index3 latticeCounts(const Vec3& halfLengths, int subdivisions)
+	// Lattice counts per axis: `subdivisions` along the shortest half-length (the mean of an axis' two sides), the others
+	// in proportion, up to twice it (a flat shape's rim and an elongated one's ends are where the curvature is: they keep
+	// the full count).
+	Index3 latticeCounts(const ShapeParams& p, int subdivisions)
 	{
-		Index3 counts;
+		const Vec3 halfLengths = 0.5 * (p.halfLengths + negativeSideHalfLengths(p));
+		Index3     counts;
 		for (int axis = 0; axis < 3; ++axis) {
 			const long proportional = std::lround(subdivisions * halfLengths[axis] / halfLengths.minCoeff());
 			counts[axis]            = int(std::min<long>(proportional, 2 * subdivisions));
@@ -57,9 +59,12 @@ namespace {
 		{
 			const double s[3] = { p.s2, p.s2, p.s1 }; // the x-y profile follows s2, the z profile s1
 			Vec3         ray;
-			for (int axis = 0; axis < 3; ++axis)
-				ray[axis] = p.halfLengths[axis] * warped(i[axis], counts[axis], s[axis]);
-			return ray / gauge(p, ray); // the gauge is homogeneous of degree 1: this lands on the surface
+			for (int axis = 0; axis < 3; ++axis) {
+				const double t = warped(i[axis], counts[axis], s[axis]);
+				ray[axis]      = (t < 0 ? negativeSideHalfLengths(p) : p.halfLengths)[axis] * t;
+			}
+			if (!hasOctantOffset(p)) return ray / gauge(p, ray);          // the gauge is homogeneous of degree 1: this lands on the surface
+			return p.octantOrigin + ray / gauge(p, p.octantOrigin + ray); // from the octant origin, where it is homogeneous
 		}
 
 		const ShapeParams& p;
@@ -112,7 +117,7 @@ SurfaceMesh surfaceMesh(const ShapeParams& p, int subdivisions)
 		throw std::invalid_argument(
 		        "surface mesh subdivisions = " + std::to_string(subdivisions) + " outside the supported range [1, "
 		        + std::to_string(maxMeshSubdivisions) + "]");
-	const Index3    counts = latticeCounts(p.halfLengths, subdivisions);
+	const Index3    counts = latticeCounts(p, subdivisions);
 	SurfaceMesh     mesh;
 	LatticeVertices lattice(p, counts, mesh);
 	for (int axis = 0; axis < 3; ++axis)

@@ -18,7 +18,7 @@ struct SurfaceMesh {
 // Largest subdivision count per box axis accepted by surfaceMesh.
 constexpr int maxMeshSubdivisions = 64;
 
-// The mesh is a box lattice around the shape projected radially onto its surface: vertices stay evenly spread on blocky
+// The mesh is a box lattice around the shape projected radially (from the octant origin) onto its surface: vertices stay evenly spread on blocky
 // shapes (Barr's angles bunch them at the edges) and on round ones (the lattice is warped towards equal angles as the
 // shape index falls to 2). `subdivisions` (1 to maxMeshSubdivisions) is the count along the shortest half-length; the
 // other axes get counts in proportion to their half-lengths, up to twice it.
