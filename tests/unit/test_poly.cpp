@@ -398,8 +398,9 @@ TEST(PolyMass, VolumeCentroidAndInertiaAgreeWithMonteCarlo)
 	// closed forms is off by tens of them). The library's inertia tensor about the centre of mass is turned back into
 	// second moments about the octant origin: S = tr(I)/(2 rho) 1 - I/rho, plus V c c^T with c = -octantOrigin.
 	std::mt19937 rng(3);
-	for (int k = 0; k < 6; ++k) {
-		const ShapeParams p  = randomPoly(rng);
+	for (int k = 0; k < 7; ++k) {
+		// the last: index 2 along z with a square section, where I_xy changes sign
+		const ShapeParams p  = k < 6 ? randomPoly(rng) : polySuperellipsoid(Vec3(1, 0.9, 0.6), Vec3(0.3, 0.35, 0.4), 2, 10);
 		const MonteCarlo  mc = monteCarlo(p, 400000, rng);
 		const double      V  = volume(p);
 		EXPECT_NEAR(V, mc.volume, 5 * mc.volumeError) << k;
@@ -416,9 +417,10 @@ TEST(PolyMass, VolumeCentroidAndInertiaAgreeWithMonteCarlo)
 	}
 }
 
-TEST(PolyMass, ProductsOfInertiaVanishOnlyWithAtMostOneAsymmetricAxis)
+TEST(PolyMass, ProductsOfInertiaVanishWithOneAsymmetricAxisNotWithTwo)
 {
-	// I_xy = -rho (a+^2 - a-^2)(b+^2 - b-^2)(c+ + c-) cov(x, y over the unit octant), and that covariance is negative.
+	// I_xy = -rho (a+^2 - a-^2)(b+^2 - b-^2)(c+ + c-) cov(x, y over the unit octant): the covariance is negative for
+	// most indices, positive where s2 >> s1 (a square section tapering along z).
 	const ShapeParams one = polySuperellipsoid(Vec3(1, 0.5, 0.7), Vec3(0.4, 0.5, 0.7), 4, 3);
 	EXPECT_TRUE(inertiaTensor(one, 1).isDiagonal(0));
 	const PrincipalInertia oneAxes = principalInertiaAxes(one, 1);
@@ -432,6 +434,11 @@ TEST(PolyMass, ProductsOfInertiaVanishOnlyWithAtMostOneAsymmetricAxis)
 	EXPECT_EQ(I(1, 2), 0);
 	const ShapeParams mixed = polySuperellipsoid(Vec3(1, 0.3, 0.7), Vec3(0.4, 0.8, 0.7), 4, 3);
 	EXPECT_LT(inertiaTensor(mixed, 1)(0, 1), 0);
+	const ShapeParams tapering = polySuperellipsoid(Vec3(1, 0.8, 0.7), Vec3(0.4, 0.3, 0.7), 2, 10);
+	EXPECT_LT(inertiaTensor(tapering, 1)(0, 1), -1e-4 * inertiaTensor(tapering, 1).trace());
+	const ShapeParams threeAxes = polySuperellipsoid(Vec3(1, 0.8, 0.7), Vec3(0.4, 0.3, 0.2), 4, 3);
+	const Mat3        J         = inertiaTensor(threeAxes, 1);
+	EXPECT_GT(std::min({ J(0, 1), J(0, 2), J(1, 2) }), 1e-4 * J.trace());
 }
 
 TEST(PolyMass, PrincipalAxesDiagonaliseTheTensor)

@@ -13,7 +13,7 @@ namespace {
 	}
 
 	// Radius of a sphere about the centre enclosing the shape enlarged to the box of half-extents e: e's largest
-	// component for a mirror-symmetric ellipsoid (whose enlarged box holds it with margin to spare), else the box's corner.
+	// component for an ordinary ellipsoid (whose enlarged box holds it with margin to spare), else the box's corner.
 	double enclosingRadius(const ShapeParams& s, const Vec3& e, bool ordinary) { return ordinary && s.s1 == 2 && s.s2 == 2 ? e.maxCoeff() : e.norm(); }
 
 	// Half-extents of the box about the centre of mass, along the body axes, that holds the shape enlarged by margin:

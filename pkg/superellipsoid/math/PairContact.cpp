@@ -49,7 +49,7 @@ namespace {
 	bool isInside(const ShapeParams& s, const Vec3& x)
 	{
 		const Vec3 y = isOrdinary(s) ? x : Vec3(x - s.octantOrigin);
-		const Vec3 u = y.cwiseQuotient(isOrdinary(s) ? s.halfLengths : octantHalfLengths(s, y));
+		const Vec3 u = y.cwiseQuotient(octantHalfLengths(s, y));
 		if (u.cwiseAbs().maxCoeff() >= 1) return false;
 		return u.squaredNorm() < 1 || gauge(s, x) < 1;
 	}
@@ -370,9 +370,9 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 			axes.push_back(R1.col(i).cross(R2.col(j)));
 	}
 	// Along each axis: the overlap of the two extents (body 1's towards body 2 plus body 2's towards body 1, minus the
-	// centre distance) and the middle of their common part (of the gap when apart). The contact point fits these middles by least squares, the
-	// narrow overlaps weighing most: it then sits in the overlap region (at the crossing of two long bodies, not on
-	// their centre line).
+	// centre distance) and the middle of their common part (of the gap when apart). The contact point fits these
+	// middles by least squares, the narrow overlaps weighing most: it then sits in the overlap region (at the crossing
+	// of two long bodies, not on their centre line). An ordinary shape's extents are the same both ways.
 	const double tiny = 1e-6 * std::min(smallestHalfLength(s1), smallestHalfLength(s2));
 	ContactPoint c;
 	c.depth           = std::numeric_limits<double>::infinity();
@@ -381,8 +381,8 @@ ContactPoint separatingAxisContact(const ShapeParams& s1, const Pose& p1, const 
 	for (const Vec3& axis : axes) {
 		if (!(axis.norm() > 1e-6)) continue; // none: centres coincide, no hint, parallel axes
 		const Vec3   u   = d.dot(axis) < 0 ? Vec3(-axis.normalized()) : Vec3(axis.normalized());
-		const double up1 = extentAlong(s1, p1.orientation, u), down1 = extentAlong(s1, p1.orientation, -u);
-		const double up2 = extentAlong(s2, p2.orientation, u), down2 = extentAlong(s2, p2.orientation, -u);
+		const double up1 = extentAlong(s1, p1.orientation, u), down1 = isOrdinary(s1) ? up1 : extentAlong(s1, p1.orientation, -u);
+		const double up2 = extentAlong(s2, p2.orientation, u), down2 = isOrdinary(s2) ? up2 : extentAlong(s2, p2.orientation, -u);
 		const double c1 = p1.position.dot(u), c2 = p2.position.dot(u);
 		const double overlap = up1 + down2 - (c2 - c1);
 		const double middle  = 0.5 * (std::max(c1 - down1, c2 - down2) + std::min(c1 + up1, c2 + up2));

@@ -233,8 +233,8 @@ namespace {
 	// The pieces' volume, centroid (from the octant origin) and second moments about that centroid (integrals of
 	// (y - c)(y - c)^T). Each octant is the unit octant scaled by its half-lengths, so every sum over the eight factorises
 	// into sums per axis over its two sides: sum h, sum sign h^2, sum h^3. The products (i != j) are
-	// (sum sign h_i^2)(sum sign h_j^2)(sum h_k) times the covariance of y_i and y_j over the unit octant, negative:
-	// they vanish only when an axis of the two is symmetric.
+	// (sum sign h_i^2)(sum sign h_j^2)(sum h_k) times the covariance of y_i and y_j over the unit octant: nonzero once
+	// both axes are asymmetric (but for x-y on a curve of indices, s2 ~ 6 to 9 for s1 = 2 to 3).
 	struct PieceMoments {
 		double volume;
 		Vec3   centroid;
@@ -307,6 +307,20 @@ std::string validationError(const Vec3& halfLengths, const Vec3& negativeHalfLen
 	                shapeIndexError("s1", s1),
 	                shapeIndexError("s2", s2) });
 }
+
+Vec3 polyOctantHalfLengths(const ShapeParams& p, const Vec3& v)
+{
+	// Picked by an index rather than a branch: the signs of the points of a contact search are unpredictable.
+	const Vec3 negative = negativeSideHalfLengths(p);
+	Vec3       h;
+	for (int i = 0; i < 3; ++i) {
+		const double sides[2] = { p.halfLengths[i], negative[i] };
+		h[i]                  = sides[v[i] < 0];
+	}
+	return h;
+}
+
+double polySmallestHalfLength(const ShapeParams& p) { return std::min(p.halfLengths.minCoeff(), negativeSideHalfLengths(p).minCoeff()); }
 
 ShapeParams polySuperellipsoid(const Vec3& halfLengths, const Vec3& negativeHalfLengths, double s1, double s2)
 {

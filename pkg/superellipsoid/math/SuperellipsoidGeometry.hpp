@@ -30,13 +30,13 @@ struct ShapeParams {
 	Vec3   halfLengths { 1, 1, 1 }; // along +x, +y, +z
 	double s1 { 2 };
 	double s2 { 2 };
-	Vec3   negativeHalfLengths { 0, 0, 0 }; // along -x, -y, -z; a zero component: the same as along the positive axis
+	Vec3   negativeHalfLengths { 0, 0, 0 }; // along -x, -y, -z (all 0: ordinary); a zero component: the positive side's
 	Vec3   octantOrigin { 0, 0, 0 };        // where the pieces meet (body frame); not used while negativeHalfLengths is zero
 };
 
 // Whether the shape is an ordinary super-ellipsoid: negativeHalfLengths left +0. Its functions then run as they did
-// before poly-super-ellipsoids, at the cost of this test: one branch on the three bit patterns (the functions are
-// evaluated millions of times per second; three floating-point comparisons cost a few per cent of a contact).
+// before poly-super-ellipsoids, at the cost of this test, made on every evaluation: one branch on the bit patterns (a
+// -0 counts as poly, with the same results).
 inline bool isOrdinary(const ShapeParams& p)
 {
 	std::uint64_t x, y, z;
@@ -54,30 +54,19 @@ ShapeParams polySuperellipsoid(const Vec3& halfLengths, const Vec3& negativeHalf
 inline Vec3 negativeSideHalfLengths(const ShapeParams& p) { return (p.negativeHalfLengths.array() > 0).select(p.negativeHalfLengths, p.halfLengths); }
 
 // Half-lengths of the octant on the sides given by the signs of v's components (the positive side for a zero one).
-// Picked by an index rather than a branch: the signs of the points of a contact search are unpredictable.
-inline Vec3 octantHalfLengths(const ShapeParams& p, const Vec3& v)
-{
-	if (isOrdinary(p)) return p.halfLengths;
-	const Vec3 negative = negativeSideHalfLengths(p);
-	Vec3       h;
-	for (int i = 0; i < 3; ++i) {
-		const double sides[2] = { p.halfLengths[i], negative[i] };
-		h[i]                  = sides[v[i] < 0];
-	}
-	return h;
-}
+// The inline functions below test isOrdinary and leave the rest out of line, which keeps the callers' common paths lean.
+Vec3        polyOctantHalfLengths(const ShapeParams& p, const Vec3& v);
+inline Vec3 octantHalfLengths(const ShapeParams& p, const Vec3& v) { return isOrdinary(p) ? p.halfLengths : polyOctantHalfLengths(p, v); }
 
 // Smallest and largest of the six half-lengths.
-inline double smallestHalfLength(const ShapeParams& p)
-{
-	return isOrdinary(p) ? p.halfLengths.minCoeff() : std::min(p.halfLengths.minCoeff(), negativeSideHalfLengths(p).minCoeff());
-}
+double        polySmallestHalfLength(const ShapeParams& p);
+inline double smallestHalfLength(const ShapeParams& p) { return isOrdinary(p) ? p.halfLengths.minCoeff() : polySmallestHalfLength(p); }
 inline double largestHalfLength(const ShapeParams& p) { return std::max(p.halfLengths.maxCoeff(), p.negativeHalfLengths.maxCoeff()); } // a 0 never wins
 
 // Whether the pieces are mirror images of each other about the body's coordinate planes (the centre of mass at the origin).
 inline bool isMirrorSymmetric(const ShapeParams& p) { return isOrdinary(p) || (negativeSideHalfLengths(p) == p.halfLengths && p.octantOrigin == Vec3::Zero()); }
 
-// The shape's octant origin as the functions use it: zero for an ordinary super-ellipsoid.
+// Whether the pieces meet off the body's origin (never for an ordinary super-ellipsoid, whose octantOrigin is not used).
 inline bool hasOctantOffset(const ShapeParams& p) { return !isOrdinary(p) && !(p.octantOrigin == Vec3::Zero()); }
 
 // Empty string when the parameters are valid, otherwise a message saying what is wrong and the allowed range.
@@ -108,7 +97,7 @@ Vec3 supportPoint(const ShapeParams& p, const Vec3& dir);
 
 // Volume (m^3), centre of mass (body frame: zero for a shape from polySuperellipsoid), inertia tensor about the centre of
 // mass in the body axes for a given density (kg/m^3 -> kg m^2). Closed forms with Beta functions, octant by octant.
-// The products of inertia vanish unless two axes or more are asymmetric (half-lengths differing on their two sides).
+// The products of inertia vanish when at most one axis is asymmetric (half-lengths differing on its two sides).
 double volume(const ShapeParams& p);
 Vec3   centroid(const ShapeParams& p);
 Mat3   inertiaTensor(const ShapeParams& p, double density);
@@ -136,11 +125,12 @@ double supportValue(const ShapeParams& p, const Vec3& dir);
 double halfWidth(const ShapeParams& p, const Vec3& dir);
 
 // Support values h(d_k) = max of d_k . x over the shape rotated by `orientation`, for the rows d_k of `directions` (global,
-// any length). The rows of a sheared periodic cell's inverse shear give the half-extents in the cell's own frame.
+// any length). The rows of a sheared periodic cell's inverse shear give the half-extents in the cell's own frame (of a
+// poly-super-ellipsoid the upper ones; the negated rows give the lower).
 Vec3 supportValues(const ShapeParams& p, const Quat& orientation, const Mat3& directions);
 
-// Curvature (shape operator, 1/m) of the surface at the surface point on the ray from octantOrigin through x (x != octantOrigin; x
-// itself when on the surface) seen along the two local unit `directions`:
+// Curvature (shape operator, 1/m) of the surface at the surface point on the ray from octantOrigin through x (x not
+// octantOrigin; x itself when on the surface) seen along the two local unit `directions`:
 // D^T K D with K the curvature tensor, symmetric, acting on the tangent plane at x (the directions are projected on it).
 // For orthonormal tangent directions at x its eigenvalues are the principal curvatures; t^T K t the normal curvature.
 Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions);
