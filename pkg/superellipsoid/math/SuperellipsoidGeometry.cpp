@@ -535,7 +535,7 @@ double supportValue(const ShapeParams& p, const Vec3& dir)
 	return dir.dot(supportPoint(p, dir));
 }
 
-double halfWidth(const ShapeParams& p, const Vec3& dir)
+double polyHalfWidth(const ShapeParams& p, const Vec3& dir)
 {
 	if (isMirrorSymmetric(p)) return supportValue(p, dir);
 	return 0.5 * (supportValue(p, dir) + supportValue(p, -dir));

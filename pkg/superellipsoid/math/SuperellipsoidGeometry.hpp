@@ -122,7 +122,8 @@ Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation);
 // Support value h(dir) = max of dir . x over the shape (local frame, dir of any length): the extent along a unit dir.
 double supportValue(const ShapeParams& p, const Vec3& dir);
 // Half the shape's width along dir: (h(dir) + h(-dir)) / 2, h(dir) for a mirror-symmetric shape.
-double halfWidth(const ShapeParams& p, const Vec3& dir);
+double        polyHalfWidth(const ShapeParams& p, const Vec3& dir);
+inline double halfWidth(const ShapeParams& p, const Vec3& dir) { return isOrdinary(p) ? supportValue(p, dir) : polyHalfWidth(p, dir); }
 
 // Support values h(d_k) = max of d_k . x over the shape rotated by `orientation`, for the rows d_k of `directions` (global,
 // any length). The rows of a sheared periodic cell's inverse shear give the half-extents in the cell's own frame (of a
