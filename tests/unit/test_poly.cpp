@@ -821,6 +821,32 @@ TEST(PolyBoundary, TriangleContactHoldsTheTrianglesDeepestPoint)
 	EXPECT_GT(touching, 50);
 }
 
+TEST(PolyBoundary, TriangleClearanceIsTheGapToTheSurfaceSamples)
+{
+	// A triangle whose point nearest the centre of mass is inside it: the clearance is the gap between the triangle and
+	// the particle's side towards it (the piece of that side), a lower bound on the distance of every surface sample.
+	std::mt19937 rng(27);
+	for (int k = 0; k < 20; ++k) {
+		const ShapeParams       s       = randomPoly(rng);
+		const double            radius  = boundingRadius(s);
+		const std::vector<Vec3> samples = surfaceSamples(s, 80);
+		for (int j = 0; j < 10; ++j) {
+			Pose p;
+			p.position    = Vec3(0.1, -0.2, 0.3);
+			p.orientation = randomRotation(rng);
+			const Vec3 n = randomUnit(rng), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+			const Vec3 centre = p.position + uniform(rng, 0.2, 1.5 * radius) * n;
+			const Vec3 v0 = centre - t1 - t2, v1 = centre + 2 * t1 - t2, v2 = centre + 2 * t2 - t1;
+			double     gap = INFINITY;
+			for (const Vec3& x : samples)
+				gap = std::min(gap, (centre - (p.position + p.orientation * x)).dot(n));
+			const double clearance = triangleClearance(s, radius, p, v0, v1, v2);
+			EXPECT_LE(clearance, gap + 1e-12) << k << " " << j;
+			EXPECT_GT(clearance, std::min(gap, (centre - p.position).norm() - radius) - 2e-3) << k << " " << j;
+		}
+	}
+}
+
 TEST(PolyBoundary, BoxContactHoldsTheBoxsDeepestPoint)
 {
 	// The box point Q deepest in the particle against dense grids of the box faces. At edges and corners Q is point1; a

@@ -1,5 +1,5 @@
-// Small helpers that several contact files share (PairContact, ContactRejection, ContactHertzRadii); not part of the
-// interface: included by those .cpp files only.
+// Small helpers that several contact files share (PairContact, ContactRejection, ContactHertzRadii, BoundaryContact);
+// not part of the interface: included by those .cpp files and SuperellipsoidGeometry.cpp only.
 #pragma once
 #include "ContactPoint.hpp"
 #include <cmath>
@@ -44,19 +44,64 @@ namespace detail {
 	// Direction of the ray from the centre through x; the centre itself has none, any direction will do there.
 	inline Vec3 rayThrough(const Vec3& x) { return x.squaredNorm() > 0 ? x : Vec3::UnitX(); }
 
-	// Extent of a placed shape along the unit (global) axis u, from its centre of mass.
-	inline double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u) { return supportValue(s, orientation.conjugate() * u); }
+	// An ordinary super-ellipsoid's functions, without the public ones' test for a poly-super-ellipsoid (defined in
+	// SuperellipsoidGeometry.cpp, the public ones' ordinary paths).
+	double    ordinaryGauge(const ShapeParams& p, const Vec3& x);
+	Potential ordinaryScaledPotential(const ShapeParams& p, const Vec3& x);
+	Vec3      ordinarySupportPoint(const ShapeParams& p, const Vec3& dir);
+	double    ordinarySupportValue(const ShapeParams& p, const Vec3& dir);
+	Mat2      ordinaryCurvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions);
 
-	// A placed poly-super-ellipsoid seen from its octant origin (shape.octantOrigin zero, pose at that origin), where the
-	// gauge is homogeneous: the contact solvers, which project points along rays from the centre, work on this.
+	// The shape functions of the contact solvers, which are templates on one of these two, picked once per contact:
+	// OrdinaryShapes when every body is an ordinary super-ellipsoid (the code of before poly-super-ellipsoids, no test
+	// per evaluation in the Newton loops, which the contact cost cannot afford), AnyShapes otherwise (each evaluation
+	// picks its octant's piece, the pieces meeting at the body's local origin: see octantCentred).
+	struct OrdinaryShapes {
+		static constexpr bool ordinary = true;
+		static double         gauge(const ShapeParams& s, const Vec3& x) { return ordinaryGauge(s, x); }
+		static Potential      scaledPotential(const ShapeParams& s, const Vec3& x) { return ordinaryScaledPotential(s, x); }
+		static Vec3           supportPoint(const ShapeParams& s, const Vec3& dir) { return ordinarySupportPoint(s, dir); }
+		static double         supportValue(const ShapeParams& s, const Vec3& dir) { return ordinarySupportValue(s, dir); }
+		static double         halfWidth(const ShapeParams& s, const Vec3& dir) { return ordinarySupportValue(s, dir); }
+		static Mat2           curvatureAlong(const ShapeParams& s, const Vec3& x, const Mat32& d) { return ordinaryCurvatureAlong(s, x, d); }
+		static Vec3           octantHalfLengths(const ShapeParams& s, const Vec3&) { return s.halfLengths; }
+		static double         smallestHalfLength(const ShapeParams& s) { return s.halfLengths.minCoeff(); }
+		static double         largestHalfLength(const ShapeParams& s) { return s.halfLengths.maxCoeff(); }
+	};
+
+	struct AnyShapes {
+		static constexpr bool ordinary = false;
+		static double         gauge(const ShapeParams& s, const Vec3& x) { return sqmath::gauge(s, x); }
+		static Potential      scaledPotential(const ShapeParams& s, const Vec3& x) { return sqmath::scaledPotential(s, x); }
+		static Vec3           supportPoint(const ShapeParams& s, const Vec3& dir) { return sqmath::supportPoint(s, dir); }
+		static double         supportValue(const ShapeParams& s, const Vec3& dir) { return sqmath::supportValue(s, dir); }
+		static double         halfWidth(const ShapeParams& s, const Vec3& dir) { return sqmath::halfWidth(s, dir); }
+		static Mat2           curvatureAlong(const ShapeParams& s, const Vec3& x, const Mat32& d) { return sqmath::curvatureAlong(s, x, d); }
+		static Vec3           octantHalfLengths(const ShapeParams& s, const Vec3& v) { return sqmath::octantHalfLengths(s, v); }
+		static double         smallestHalfLength(const ShapeParams& s) { return sqmath::smallestHalfLength(s); }
+		static double         largestHalfLength(const ShapeParams& s) { return sqmath::largestHalfLength(s); }
+	};
+
+	// Extent of a placed shape along the unit (global) axis u, from its centre of mass.
+	template <class Shapes> double extentAlong(const ShapeParams& s, const Quat& orientation, const Vec3& u)
+	{
+		return Shapes::supportValue(s, orientation.conjugate() * u);
+	}
+
+	// A placed poly-super-ellipsoid seen from its octant origin (shape.octantOrigin zero, pose at that origin, `origin`
+	// the octant origin that was), where the gauge is homogeneous: the contact solvers, which project points along rays
+	// from the centre, work on this. Any other shape as it is (an ordinary one's octantOrigin is not used).
 	struct OctantCentred {
 		ShapeParams shape;
 		Pose        pose;
+		Vec3        origin { Vec3::Zero() };
 	};
 
 	inline OctantCentred octantCentred(const ShapeParams& s, const Pose& p)
 	{
 		OctantCentred c { s, p };
+		if (!hasOctantOffset(s)) return c;
+		c.origin             = s.octantOrigin;
 		c.shape.octantOrigin = Vec3::Zero();
 		c.pose.position      = p.position + p.orientation * s.octantOrigin;
 		return c;

@@ -3,6 +3,7 @@
 // whose unit sphere is the shape, a, b, c being the half-lengths of y's octant (a poly-super-ellipsoid's pieces). Working with ratios |u_i| / norm (all in [0, 1]) keeps the formulas free of
 // overflow, 0 * inf and 0 / 0 on the coordinate planes and the z-axis.
 #include "SuperellipsoidGeometry.hpp"
+#include "ContactInternals.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -331,35 +332,39 @@ ShapeParams polySuperellipsoid(const Vec3& halfLengths, const Vec3& negativeHalf
 
 namespace {
 	// A poly-super-ellipsoid's gauge, scaled potential, support point and value: its piece's. Out of line, so that the
-	// ordinary paths, the hottest of the contact solvers, keep their short prologues. The Hessian jumps across the
-	// octants' planes where an index is 2 and the two sides' half-lengths differ.
+	// public functions' ordinary paths keep their short prologues. The Hessian jumps across the octants' planes where
+	// an index is 2 and the two sides' half-lengths differ.
 	[[gnu::noinline]] double pieceGauge(const ShapeParams& p, const Vec3& x)
 	{
 		const Vec3 y = x - p.octantOrigin;
-		return gauge(pieceToward(p, y), y);
+		return detail::ordinaryGauge(pieceToward(p, y), y);
 	}
 
 	[[gnu::noinline]] Potential pieceScaledPotential(const ShapeParams& p, const Vec3& x)
 	{
 		const Vec3 y = x - p.octantOrigin;
-		return scaledPotential(pieceToward(p, y), y);
+		return detail::ordinaryScaledPotential(pieceToward(p, y), y);
 	}
 
 	// The maximiser lies in the octant of dir's signs.
-	[[gnu::noinline]] Vec3 pieceSupportPoint(const ShapeParams& p, const Vec3& dir) { return fromOctantOrigin(p, supportPoint(pieceToward(p, dir), dir)); }
+	[[gnu::noinline]] Vec3 pieceSupportPoint(const ShapeParams& p, const Vec3& dir)
+	{
+		return fromOctantOrigin(p, detail::ordinarySupportPoint(pieceToward(p, dir), dir));
+	}
 
 	[[gnu::noinline]] double pieceSupportValue(const ShapeParams& p, const Vec3& dir)
 	{
-		return supportValue(pieceToward(p, dir), dir) + dir.dot(p.octantOrigin);
+		return detail::ordinarySupportValue(pieceToward(p, dir), dir) + dir.dot(p.octantOrigin);
 	}
 }
 
-double gauge(const ShapeParams& p, const Vec3& x)
+double detail::ordinaryGauge(const ShapeParams& p, const Vec3& x)
 {
-	if (!isOrdinary(p)) return pieceGauge(p, x);
 	if (isEllipsoid(p)) return scaledCoordinates(p, x).norm(); // the common case, without the derivatives' ratios
 	return gaugeDerivatives(p, x, false).value;
 }
+
+double gauge(const ShapeParams& p, const Vec3& x) { return isOrdinary(p) ? detail::ordinaryGauge(p, x) : pieceGauge(p, x); }
 
 double insideOutside(const ShapeParams& p, const Vec3& x) { return std::pow(gauge(p, x), p.s1) - 1; }
 
@@ -383,9 +388,8 @@ Vec3 outwardNormal(const ShapeParams& p, const Vec3& x)
 	return gaugeDerivatives(p, x, false).gradient.normalized();
 }
 
-Potential scaledPotential(const ShapeParams& p, const Vec3& x)
+Potential detail::ordinaryScaledPotential(const ShapeParams& p, const Vec3& x)
 {
-	if (!isOrdinary(p)) return pieceScaledPotential(p, x);
 	const Vec3 invHalf = p.halfLengths.cwiseInverse();
 	if (isEllipsoid(p)) { // hot path: psi = |u|^2 - 1 exactly
 		const Vec3 u = x.cwiseProduct(invHalf);
@@ -400,11 +404,12 @@ Potential scaledPotential(const ShapeParams& p, const Vec3& x)
 	return { g.value * g.value - 1, 2 * g.value * g.gradient, 2 * (g.gradient * g.gradient.transpose() + g.hessianTimesValue) };
 }
 
-Vec3 supportPoint(const ShapeParams& p, const Vec3& dir)
+Potential scaledPotential(const ShapeParams& p, const Vec3& x) { return isOrdinary(p) ? detail::ordinaryScaledPotential(p, x) : pieceScaledPotential(p, x); }
+
+Vec3 detail::ordinarySupportPoint(const ShapeParams& p, const Vec3& dir)
 {
 	// max dir . x = max d' . u over G(u) <= 1 with d' = (a dx, b dy, c dz): Hoelder at the inner level on (d'x, d'y),
 	// then at the outer level on (||(d'x, d'y)||_q2, d'z).
-	if (!isOrdinary(p)) return pieceSupportPoint(p, dir);
 	const Vec3          d     = dir.cwiseProduct(p.halfLengths);
 	const DualMaximizer inner = dualMaximizer(d[0], d[1], p.s2);
 	const DualMaximizer outer = dualMaximizer(inner.dualNorm, d[2], p.s1);
@@ -413,6 +418,8 @@ Vec3 supportPoint(const ShapeParams& p, const Vec3& dir)
 	const Vec3   u(radial * inner.unitMaximizer[0], radial * inner.unitMaximizer[1], outer.unitMaximizer[1]);
 	return u.cwiseProduct(p.halfLengths);
 }
+
+Vec3 supportPoint(const ShapeParams& p, const Vec3& dir) { return isOrdinary(p) ? detail::ordinarySupportPoint(p, dir) : pieceSupportPoint(p, dir); }
 
 double volume(const ShapeParams& p)
 {
@@ -528,12 +535,13 @@ double boundingRadius(const ShapeParams& p)
 	return std::sqrt(best) * (1 + 1e-9);
 }
 
-double supportValue(const ShapeParams& p, const Vec3& dir)
+double detail::ordinarySupportValue(const ShapeParams& p, const Vec3& dir)
 {
-	if (!isOrdinary(p)) return pieceSupportValue(p, dir);
 	if (isEllipsoid(p)) return dir.cwiseProduct(p.halfLengths).norm(); // the support point's dot product, closed form
-	return dir.dot(supportPoint(p, dir));
+	return dir.dot(ordinarySupportPoint(p, dir));
 }
+
+double supportValue(const ShapeParams& p, const Vec3& dir) { return isOrdinary(p) ? detail::ordinarySupportValue(p, dir) : pieceSupportValue(p, dir); }
 
 double polyHalfWidth(const ShapeParams& p, const Vec3& dir)
 {
@@ -560,16 +568,25 @@ Vec3 aabbHalfExtents(const ShapeParams& p, const Quat& orientation)
 	return upper.cwiseMax(supportValues(p, orientation, -Mat3::Identity()));
 }
 
-Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions)
-{
+namespace {
 	// K = P H P / |grad psi| at the surface point, with the tangent projector P = I - n n^T: D^T K D = (P D)^T H (P D) /
-	// |grad psi|. Along the ray from the octant origin through x the Hessian of psi = G^2 - 1 is constant and its gradient scales like G, so
-	// evaluating at x and multiplying by G(x) = sqrt(psi(x) + 1) gives the surface point's value without projecting x.
-	const Potential psi     = scaledPotential(p, x);
-	const double    inverse = 1 / psi.gradient.norm();
-	const Vec3      n       = psi.gradient * inverse;
-	const Mat32     tangent = directions - n * (n.transpose() * directions);
-	return tangent.transpose() * psi.hessian * tangent * (std::sqrt(psi.value + 1) * inverse);
+	// |grad psi|. Along the ray from the octant origin through x the Hessian of psi = G^2 - 1 is constant and its
+	// gradient scales like G, so evaluating at x and multiplying by G(x) = sqrt(psi(x) + 1) gives the surface point's
+	// value without projecting x. Inlined, as it was before it served two callers.
+	[[gnu::always_inline]] inline Mat2 curvatureFrom(const Potential& psi, const Mat32& directions)
+	{
+		const double inverse = 1 / psi.gradient.norm();
+		const Vec3   n       = psi.gradient * inverse;
+		const Mat32  tangent = directions - n * (n.transpose() * directions);
+		return tangent.transpose() * psi.hessian * tangent * (std::sqrt(psi.value + 1) * inverse);
+	}
 }
+
+Mat2 detail::ordinaryCurvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions)
+{
+	return curvatureFrom(ordinaryScaledPotential(p, x), directions);
+}
+
+Mat2 curvatureAlong(const ShapeParams& p, const Vec3& x, const Mat32& directions) { return curvatureFrom(scaledPotential(p, x), directions); }
 
 } // namespace sqmath
