@@ -27,7 +27,8 @@ from .multisphere import multisphere, multisphereMembers
 from .shapeerror import multisphereShapeError
 
 _NEED_YADE = (
-        'superellipsoid', 'superellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep', 'hertzContactTime', 'linearContactTime', 'prepareForMpy'
+        'superellipsoid', 'superellipsoidShape', 'polySuperellipsoid', 'polySuperellipsoidShape', 'setAngularVelocity', 'engines', 'criticalTimeStep',
+        'hertzContactTime', 'linearContactTime', 'prepareForMpy'
 )
 """Public names defined by the modules that import YADE (bodies, engines, mpisupport)."""
 
@@ -35,7 +36,7 @@ __all__ = list(_NEED_YADE) + ['multisphere', 'multisphereMembers', 'multisphereS
 
 _WITHOUT_YADE = None
 try:
-	from .bodies import setAngularVelocity, superellipsoid, superellipsoidShape
+	from .bodies import polySuperellipsoid, polySuperellipsoidShape, setAngularVelocity, superellipsoid, superellipsoidShape
 	from .engines import criticalTimeStep, engines, hertzContactTime, linearContactTime
 	from .mpisupport import prepareForMpy
 except ModuleNotFoundError as error:

@@ -3,7 +3,7 @@ import math
 import random
 
 from yade import O, utils
-from yade.wrapper import Body, Material, Superellipsoid
+from yade.wrapper import Body, Material, PolySuperellipsoid, Superellipsoid
 from yade.minieigenHP import Quaternion, Vector2, Vector3
 
 
@@ -96,9 +96,40 @@ def superellipsoid(center, halfLengths, shapeIndices=(2, 2), orientation=Quatern
 	with the full principal inertia. For such bodies NewtonIntegrator advances :yref:`State.angMom` and derives
 	:yref:`State.angVel` from it: to give a body a spin, use :func:`setAngularVelocity`.
 	"""
+	return _body(superellipsoidShape(halfLengths, shapeIndices), center, orientation, material, fixed, color, wire, mask)
+
+
+def polySuperellipsoidShape(halfLengths, shapeIndices=(2, 2)):
+	"""A validated :yref:`PolySuperellipsoid` shape from six half-lengths (+x, -x, +y, -y, +z, -z of its frame) [m];
+	raises ValueError/TypeError on bad input."""
+	h = _floats(halfLengths, 6, 'halfLengths (+x, -x, +y, -y, +z, -z)')
+	return PolySuperellipsoid(
+	        halfLengths=Vector3(h[0], h[2], h[4]), negativeHalfLengths=Vector3(h[1], h[3], h[5]), shapeIndices=_vector(shapeIndices, 2, 'shapeIndices')
+	)
+
+
+def polySuperellipsoid(center, halfLengths, shapeIndices=(2, 2), orientation=Quaternion.Identity, material=-1, fixed=False, color=None, wire=False, mask=1):
+	"""Create a poly-super-ellipsoid body (Zhao & Zhao 2019): eight octant pieces sharing the shape indices, each with the
+	half-lengths of its sides, e.g. an egg ``(0.01, 0.01, 0.01, 0.01, 0.012, 0.018)``. Mass and inertia are exact for
+	the material's density; the body sits at its centre of mass and its axes are its principal axes.
+
+	:param Vector3 center: position of the centre of mass [m].
+	:param halfLengths: six half-lengths along +x, -x, +y, -y, +z, -z of the shape's frame [m], each > 0.
+	:param Vector2 shapeIndices: (s1, s2), 2 to 10, shared by the pieces; see :yref:`Superellipsoid`.
+	:param Quaternion orientation: rotation from the shape's frame to the global frame (a Quaternion or (w, x, y, z));
+	    where the shape has products of inertia the body's principal frame differs from the shape's by
+	    :yref:`shapeFrame<Superellipsoid.shapeFrame>`, and the body's orientation is ``orientation * shapeFrame().conjugate()``.
+	:param material, fixed, color, wire, mask: as for :func:`superellipsoid`.
+	:return: a :yref:`Body`, to be added with ``O.bodies.append``.
+	"""
+	shape = polySuperellipsoidShape(halfLengths, shapeIndices)
+	return _body(shape, center, _orientation(orientation) * shape.shapeFrame().conjugate(), material, fixed, color, wire, mask)
+
+
+def _body(shape, center, orientation, material, fixed, color, wire, mask):
+	"""A body of a validated shape at its centre of mass `center`, its principal frame at `orientation`."""
 	center = _vector(center, 3, 'center')
 	orientation = _orientation(orientation)
-	shape = superellipsoidShape(halfLengths, shapeIndices)
 	shape.color = _vector(color, 3, 'color') if color is not None else Vector3(random.random(), random.random(), random.random())
 	shape.wire = bool(wire)
 	body = Body()

@@ -8,8 +8,8 @@ from yade.wrapper import (
         Ig2_Box_Sphere_SuperellipsoidGeom, Ig2_Box_Superellipsoid_SuperellipsoidGeom, Ig2_Facet_Sphere_SuperellipsoidGeom,
         Ig2_Facet_Superellipsoid_SuperellipsoidGeom, Ig2_Sphere_Sphere_SuperellipsoidGeom, Ig2_Sphere_Superellipsoid_SuperellipsoidGeom,
         Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom, Ig2_Wall_Sphere_SuperellipsoidGeom, Ig2_Wall_Superellipsoid_SuperellipsoidGeom, InteractionLoop,
-        Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, NewtonIntegrator, Sphere, Superellipsoid,
-        SuperellipsoidCollider, SuperellipsoidIntegrator
+        Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Law2_SuperellipsoidGeom_SuperellipsoidPhys_HertzMindlin, NewtonIntegrator, PolySuperellipsoid, Sphere,
+        Superellipsoid, SuperellipsoidCollider, SuperellipsoidIntegrator
 )
 
 
@@ -133,13 +133,22 @@ def linearContactTime(mass, stiffness):
 
 
 def _flatSurface(shape):
-	"""(Hertz radius R [m] of the flattest curved part, flat-face half-widths or None) of a super-ellipsoid or sphere."""
+	"""(Hertz radius R [m] of the flattest curved part, flat-face half-widths or None) of a super-ellipsoid or sphere; of
+	a poly-super-ellipsoid the flattest of its octant pieces'."""
 	if isinstance(shape, Sphere):
 		return shape.radius, None
-	a, b, c = sorted(shape.halfLengths, reverse=True)
+	pieces = [sorted(h, reverse=True) for h in _octantHalfLengths(shape)]
 	if max(shape.shapeIndices) > 2:
-		return None, (a, b)  # zero curvature at the centre of the face across the smallest half-length
-	return a * b / c, None  # ellipsoid: principal radii a^2/c and b^2/c at the pole of its smallest half-length
+		return None, max(((a, b) for a, b, _ in pieces), key=lambda w: w[0] * w[1])  # zero curvature at the face's centre
+	return max(a * b / c for a, b, c in pieces), None  # ellipsoid: principal radii a^2/c and b^2/c at the pole of c
+
+
+def _octantHalfLengths(shape):
+	"""The half-lengths of each octant piece of a super-ellipsoid (one) or poly-super-ellipsoid (eight)."""
+	if not isinstance(shape, PolySuperellipsoid):
+		return [tuple(shape.halfLengths)]
+	sides = list(zip(shape.halfLengths, shape.negativeHalfLengths))
+	return [(x, y, z) for x in sides[0] for y in sides[1] for z in sides[2]]
 
 
 def _membersOnAPlane(clump, peakOverlap):

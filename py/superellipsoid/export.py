@@ -63,10 +63,13 @@ Text files
 :func:`textExport` writes one particle per line, the numbers as Python's repr, which reads back to the same doubles::
 
 	se x y z qw qx qy qz a b c s1 s2
+	pse x y z qw qx qy qz a+ a- b+ b- c+ c- s1 s2
 	sphere x y z qw qx qy qz r
 	clump x y z qw qx qy qz volume Ix Iy Iz n x1 y1 z1 r1 ... xn yn zn rn
 
-centre [m], orientation (unit quaternion, local to global), half-lengths [m], shape indices, radius [m]. A clump's
+centre [m], orientation (unit quaternion, local to global), half-lengths [m], shape indices, radius [m]; ``pse``, a
+:yref:`PolySuperellipsoid`, has the six half-lengths of its shape's frame along +x, -x, +y, -y, +z, -z, its centre of
+mass and the orientation of its body (principal) frame. A clump's
 ``volume`` = mass / density [m^3] and geometric principal inertia I / density [m^5] (about its local axes) keep its
 mass and inertia with the density of whatever material it is imported with (a :func:`multisphere` clump carries the
 ellipsoid's, not the sum of its spheres'); its ``n`` member spheres are given by their centres in the clump's local
@@ -86,7 +89,7 @@ import numpy as np
 
 from yade import O
 from yade.minieigenHP import Quaternion, Vector3
-from yade.wrapper import PyRunner, Sphere, Superellipsoid
+from yade.wrapper import PolySuperellipsoid, PyRunner, Sphere, Superellipsoid
 
 DEFAULT_SUBDIVISIONS = 5
 """Default mesh cells along a particle's shortest half-length (enclosed volume 2.3 to 4.2 % below the exact one, see
@@ -229,6 +232,7 @@ class _Particles:
 		self.kind = np.empty(n, np.uint8)
 		self.pos, self.vel, self.angVel, self.color, self.halfLengths = (np.empty((n, 3)) for _ in range(5))
 		self.quat, self.shapeIndices = np.empty((n, 4)), np.empty((n, 2))
+		self.negativeHalfLengths = np.zeros((n, 3))  # a poly-super-ellipsoid's along -x, -y, -z (0: an ordinary shape)
 		self.members = []
 		for k, body in enumerate(bodies):
 			state, shape = body.state, body.shape
@@ -239,6 +243,8 @@ class _Particles:
 			if isinstance(shape, Superellipsoid):
 				self.kind[k] = KIND_SUPERELLIPSOID
 				self.halfLengths[k], self.shapeIndices[k] = _vec(shape.halfLengths), (shape.shapeIndices[0], shape.shapeIndices[1])
+				if isinstance(shape, PolySuperellipsoid):
+					self.negativeHalfLengths[k] = _vec(shape.negativeHalfLengths)
 				self.color[k] = _vec(shape.color)
 				self.members.append([])
 			elif body.isClump:
@@ -301,17 +307,22 @@ def rotationMatrices(quaternions):
 	)
 
 
-def localMesh(halfLengths, shapeIndices, subdivisions=DEFAULT_SUBDIVISIONS):
-	"""The surface mesh written for a super-ellipsoid, in its local frame: (points [m], an n x 3 array; cells, an m x 4
-	int array of quads, or m x 3 of triangles). From :meth:`Superellipsoid.surfaceMesh`, whose triangles come in
+def localMesh(halfLengths, shapeIndices, subdivisions=DEFAULT_SUBDIVISIONS, negativeHalfLengths=None):
+	"""The surface mesh written for a super-ellipsoid, in its local (body) frame: (points [m], an n x 3 array; cells, an
+	m x 4 int array of quads, or m x 3 of triangles). From :meth:`Superellipsoid.surfaceMesh`, whose triangles come in
 	pairs (a, b, c), (a, c, d), the halves of a lattice cell: each pair becomes the quad (a, b, c, d) (the triangles are
-	kept should the pairs not be there). Kept in a cache."""
-	key = tuple(map(float, halfLengths)) + tuple(map(float, shapeIndices)) + (int(subdivisions),)
+	kept should the pairs not be there). With `negativeHalfLengths` (along -x, -y, -z, not all 0) a
+	:yref:`PolySuperellipsoid`'s. Kept in a cache."""
+	negative = (0.0, 0.0, 0.0) if negativeHalfLengths is None else tuple(map(float, negativeHalfLengths))
+	key = tuple(map(float, halfLengths)) + tuple(map(float, shapeIndices)) + (int(subdivisions),) + negative
 	mesh = _MESH_CACHE.get(key)
 	if mesh is None:
 		if len(_MESH_CACHE) >= _MESH_CACHE_SIZE:
 			_MESH_CACHE.clear()
-		vertices, triangles = Superellipsoid(halfLengths=key[:3], shapeIndices=key[3:5]).surfaceMesh(key[5])
+		poly = any(negative)
+		shape = PolySuperellipsoid(halfLengths=key[:3], negativeHalfLengths=negative,
+		                           shapeIndices=key[3:5]) if poly else Superellipsoid(halfLengths=key[:3], shapeIndices=key[3:5])
+		vertices, triangles = shape.surfaceMesh(key[5])
 		cells = np.array(triangles, np.int64)
 		first, second = cells[0::2], cells[1::2]
 		if len(cells) % 2 == 0 and np.array_equal(first[:, 0], second[:, 0]) and np.array_equal(first[:, 2], second[:, 1]):
@@ -330,9 +341,9 @@ def _surfaceArrays(particles, subdivisions):
 	rotations = particles.rotations()
 	groups = {}
 	for k in np.flatnonzero(particles.kind == KIND_SUPERELLIPSOID):
-		groups.setdefault(tuple(particles.halfLengths[k]) + tuple(particles.shapeIndices[k]), []).append(k)
+		groups.setdefault(tuple(particles.halfLengths[k]) + tuple(particles.shapeIndices[k]) + tuple(particles.negativeHalfLengths[k]), []).append(k)
 	for key, members in groups.items():
-		local, cells = localMesh(key[:3], key[3:], subdivisions)
+		local, cells = localMesh(key[:3], key[3:5], subdivisions, key[5:])
 		members = np.array(members)
 		points = particles.pos[members, None, :] + np.einsum('gij,vj->gvi', rotations[members], local)
 		for k, p in zip(members, points):
@@ -727,6 +738,7 @@ def _defaultFrictMat():
 
 TEXT_HEADER = """# superellipsoid text export 1: one particle per line; lengths [m], orientation = unit quaternion qw qx qy qz (local to global)
 # se x y z qw qx qy qz a b c s1 s2
+# pse x y z qw qx qy qz a+ a- b+ b- c+ c- s1 s2 (poly-super-ellipsoid: half-lengths along +x, -x, ... of its shape's frame)
 # sphere x y z qw qx qy qz r
 # clump x y z qw qx qy qz volume Ix Iy Iz n x1 y1 z1 r1 ... (volume = mass/density [m^3], I = inertia/density [m^5], members in the clump's frame)
 """
@@ -750,7 +762,10 @@ def textExport(path, ids=None):
 		state, shape = body.state, body.shape
 		q = state.ori
 		pose = [*_vec(state.pos), q[3], q[0], q[1], q[2]]
-		if isinstance(shape, Superellipsoid):
+		if isinstance(shape, PolySuperellipsoid):
+			sides = [h for pair in zip(_vec(shape.halfLengths), _vec(shape.negativeHalfLengths)) for h in pair]
+			rows.append(['pse'] + pose + sides + [shape.shapeIndices[0], shape.shapeIndices[1]])
+		elif isinstance(shape, Superellipsoid):
 			rows.append(['se'] + pose + list(_vec(shape.halfLengths)) + [shape.shapeIndices[0], shape.shapeIndices[1]])
 		elif body.isClump:
 			members = [(O.bodies[m], se3) for m, se3 in shape.members.items()]
@@ -800,7 +815,7 @@ def textImport(path, material=-1):
 	it: the same body, its members and inertia tensor in place.
 	"""
 	from yade import utils
-	from .bodies import _material, superellipsoid
+	from .bodies import _material, polySuperellipsoidShape, superellipsoid, _body
 	path = _checkedPath(path, 'path')
 	try:
 		with open(path) as handle:
@@ -817,7 +832,10 @@ def textImport(path, material=-1):
 			if kind == 'clump':
 				ids.append(_importClump(pos, ori, data, mat, where))
 				continue
-			body = superellipsoid(pos, data[0], data[1], material=mat) if kind == 'se' else utils.sphere(pos, data, material=mat)
+			if kind == 'pse':
+				body = _body(polySuperellipsoidShape(data[0], data[1]), pos, ori, mat, False, None, False, 1)
+			else:
+				body = superellipsoid(pos, data[0], data[1], material=mat) if kind == 'se' else utils.sphere(pos, data, material=mat)
 			body.state.ori = body.state.refOri = ori  # as written, not normalised again
 			ids.append(O.bodies.append(body))
 	except Exception:
@@ -832,9 +850,9 @@ def _parsedLine(line, where):
 	words = line.split()
 	if not words or words[0].startswith('#'):
 		return None
-	kind, counts = words[0], {'se': 12, 'sphere': 8}
+	kind, counts = words[0], {'se': 12, 'pse': 15, 'sphere': 8}
 	if kind != 'clump' and kind not in counts:
-		raise ValueError("%s: unknown kind %r (se, sphere or clump)" % (where, kind))
+		raise ValueError("%s: unknown kind %r (se, pse, sphere or clump)" % (where, kind))
 	try:
 		numbers = [float(w) for w in words[1:]]
 	except ValueError as error:
@@ -851,8 +869,8 @@ def _parsedLine(line, where):
 	if abs(sum(x * x for x in q) - 1) > 1e-9:
 		raise ValueError("%s: the orientation (qw qx qy qz) = %r is not a unit quaternion" % (where, tuple(q)))
 	pos, ori = Vector3(*numbers[:3]), Quaternion(*q)
-	if kind == 'se':
-		data = (numbers[7:10], numbers[10:12])
+	if kind in ('se', 'pse'):
+		data = (numbers[7:-2], numbers[-2:])
 		if min(data[0]) <= 0 or min(data[1]) < 2:
 			raise ValueError("%s: half-lengths must be > 0 and shape indices >= 2, got %r, %r" % (where, data[0], data[1]))
 	elif kind == 'sphere':

@@ -23,7 +23,7 @@ import numpy as np
 
 from yade import O, utils
 from yade.minieigenHP import Vector3
-from yade.wrapper import Sphere, Superellipsoid
+from yade.wrapper import PolySuperellipsoid, Sphere, Superellipsoid
 
 
 def particleFrame(body):
@@ -31,13 +31,33 @@ def particleFrame(body):
 	and its shape indices (F = (|x/a|^s2 + |y/b|^s2)^(s1/s2) + |z/c|^s1 - 1, as :yref:`Superellipsoid`).
 
 	For a super-ellipsoid they are its shape's; for an ms clump they are the ellipsoid it represents, recovered from
-	the clump's exact ellipsoid mass and principal inertia: h_k^2 = 5 (I_i + I_j - I_k) / (2 m).
+	the clump's exact ellipsoid mass and principal inertia: h_k^2 = 5 (I_i + I_j - I_k) / (2 m). For a
+	poly-super-ellipsoid: its shape's frame and the mean of each axis's two half-lengths (:func:`polyFrame` has the
+	exact shape).
 	"""
 	rotation = np.array(body.state.ori.toRotationMatrix())
+	if isinstance(body.shape, PolySuperellipsoid):
+		frame = polyFrame(body)
+		return frame['rotation'], 0.5 * (frame['positive'] + frame['negative']), frame['indices']
 	if isinstance(body.shape, Superellipsoid):
 		return rotation, np.array(body.shape.halfLengths), tuple(float(x) for x in body.shape.shapeIndices)
 	inertia = np.array(body.state.inertia)
 	return rotation, np.sqrt(5.0 * (inertia.sum() - 2.0 * inertia) / (2.0 * body.state.mass)), (2.0, 2.0)
+
+
+def polyFrame(body):
+	"""A poly-super-ellipsoid body's shape, as a dict: ``rotation`` (3x3, the shape's frame to global), ``positive`` and
+	``negative`` (the half-lengths along its +x, +y, +z and -x, -y, -z [m]), ``origin`` (where the pieces meet, in that
+	frame, from the centre [m]) and ``indices`` (s1, s2)."""
+	shape = body.shape
+	frame = shape.shapeFrame()
+	return dict(
+	        rotation=np.array((body.state.ori * frame).toRotationMatrix()),
+	        positive=np.array(shape.halfLengths),
+	        negative=np.array(shape.negativeHalfLengths),
+	        origin=np.array(frame.conjugate() * shape.octantOrigin()),
+	        indices=tuple(float(x) for x in shape.shapeIndices)
+	)
 
 
 def particleAxis(body):
@@ -66,9 +86,18 @@ def supportValues(rotations, half, shapeIndices, directions):
 
 
 def supportExtent(body, direction):
-	"""Extent [m] of the particle body from its centre along a unit global direction (see :func:`supportValues`)."""
+	"""Extent [m] of the particle body from its centre along a unit global direction (see :func:`supportValues`; a
+	poly-super-ellipsoid's from its shape's support point)."""
+	if isinstance(body.shape, PolySuperellipsoid):
+		return _polyReach(body, np.asarray(direction, dtype=float)[None])[0]
 	rotation, half, indices = particleFrame(body)
 	return float(supportValues(rotation[None], half, indices, np.asarray(direction, dtype=float)[None])[0])
+
+
+def _polyReach(body, directions):
+	"""Extents [m] of a poly-super-ellipsoid body from its centre along the unit global `directions` (M, 3)."""
+	ori = body.state.ori
+	return np.array([float(np.dot(d, np.array(ori * body.shape.supportPoint(ori.conjugate() * Vector3(*d))))) for d in directions])
 
 
 def insideParticle(body, points, solid=False):
@@ -83,8 +112,13 @@ def insideParticle(body, points, solid=False):
 			member = O.bodies[memberId]
 			inside |= ((points - np.array(member.state.pos))**2).sum(axis=1) < member.shape.radius**2
 		return inside
-	rotation, half, (s1, s2) = particleFrame(body)
-	u = np.abs((points - np.array(body.state.pos)) @ rotation / half)
+	if isinstance(body.shape, PolySuperellipsoid):
+		frame = polyFrame(body)
+		y = (points - np.array(body.state.pos)) @ frame['rotation'] - frame['origin']
+		u, (s1, s2) = np.abs(y) / np.where(y >= 0, frame['positive'], frame['negative']), frame['indices']
+	else:
+		rotation, half, (s1, s2) = particleFrame(body)
+		u = np.abs((points - np.array(body.state.pos)) @ rotation / half)
 	return (u[:, 0]**s2 + u[:, 1]**s2)**(s1 / s2) + u[:, 2]**s1 < 1.0
 
 
@@ -267,6 +301,8 @@ def bodyExtents(body):
 		corners = np.array([bodyExtents(O.bodies[i]) for i in body.shape.members])
 		return corners[:, 0].min(axis=0), corners[:, 1].max(axis=0)
 	centre = np.array(body.state.pos)
+	if isinstance(body.shape, PolySuperellipsoid):
+		return centre - _polyReach(body, -np.eye(3)), centre + _polyReach(body, np.eye(3))
 	if isinstance(body.shape, Superellipsoid):
 		rotation = np.array(body.state.ori.toRotationMatrix())
 		reach = supportValues(np.repeat(rotation[None], 3, axis=0), np.array(body.shape.halfLengths), tuple(body.shape.shapeIndices), np.eye(3))

@@ -47,7 +47,7 @@ def _smallestParticleSize():
 	"""The smallest sphere radius or super-ellipsoid half-length of the scene [m] (the collider's rule for a relative
 	verlet distance)."""
 	sizes = [
-	        min(b.shape.halfLengths) if isinstance(b.shape, Superellipsoid) else b.shape.radius
+	        b.shape.smallestHalfLength() if isinstance(b.shape, Superellipsoid) else b.shape.radius
 	        for b in O.bodies
 	        if b is not None and isinstance(b.shape, (Sphere, Superellipsoid))
 	]

@@ -310,7 +310,7 @@ class _Placer:
 					self.add((pos[0], pos[1], pos[2]), r, r)
 				else:
 					self.add(
-					        (pos[0], pos[1], pos[2]), shape.boundingRadius(), min(shape.halfLengths), shape, Vector3(pos),
+					        (pos[0], pos[1], pos[2]), shape.boundingRadius(), shape.smallestHalfLength(), shape, Vector3(pos),
 					        Quaternion(b.state.ori)
 					)
 			elif isinstance(shape, Sphere):

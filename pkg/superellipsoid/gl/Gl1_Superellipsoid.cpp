@@ -20,7 +20,8 @@ bool Gl1_Superellipsoid::wire    = false;
 
 namespace {
 
-	using MeshKey = std::tuple<double, double, double, double, double, int>;
+	// Half-lengths along +x, +y, +z and -x, -y, -z (0: as the + side), the indices and the subdivisions.
+	using MeshKey = std::tuple<double, double, double, double, double, double, double, double, int>;
 
 	// A mesh in the driver's memory: interleaved float positions and normals, and triangle indices.
 	struct GpuMesh {
@@ -77,7 +78,16 @@ namespace {
 		{
 			const std::lock_guard<std::mutex> lock(mutex);
 			const auto                        key = std::make_pair(
-                                glXGetCurrentContext(), MeshKey { p.halfLengths[0], p.halfLengths[1], p.halfLengths[2], p.s1, p.s2, subdivisions });
+                                glXGetCurrentContext(),
+                                MeshKey { p.halfLengths[0],
+                                          p.halfLengths[1],
+                                          p.halfLengths[2],
+                                          p.negativeHalfLengths[0],
+                                          p.negativeHalfLengths[1],
+                                          p.negativeHalfLengths[2],
+                                          p.s1,
+                                          p.s2,
+                                          subdivisions });
 			auto found = meshes.find(key);
 			if (found != meshes.end() && glIsBuffer(found->second.vertices)) return found->second; // a closed view's buffers are gone
 			if (meshes.size() >= maxMeshes) clear();                                               // a polydisperse scene: bounded memory
@@ -122,15 +132,20 @@ void Gl1_Superellipsoid::go(const shared_ptr<Shape>& shape, const shared_ptr<Sta
 	const auto& particle = static_cast<const Superellipsoid&>(*shape);
 	glColor3v(particle.color);
 	const GpuMesh& mesh = meshBuffers.meshOf(particle.params(), usableQuality(quality));
-	if (!(wireFrame || wire)) {
-		draw(mesh);
-		return;
+	glPushMatrix();
+	if (particle.hasShapeFrame()) { // the mesh is in the shape's frame, the view in the body's
+		const AngleAxisr frame(particle.shapeFrame());
+		glRotatef(GLfloat(frame.angle() * 180 / M_PI), GLfloat(frame.axis()[0]), GLfloat(frame.axis()[1]), GLfloat(frame.axis()[2]));
 	}
-	glPushAttrib(GL_ENABLE_BIT | GL_POLYGON_BIT);
-	glDisable(GL_LIGHTING); // lines in the plain colour
-	glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-	draw(mesh);
-	glPopAttrib();
+	if (wireFrame || wire) {
+		glPushAttrib(GL_ENABLE_BIT | GL_POLYGON_BIT);
+		glDisable(GL_LIGHTING); // lines in the plain colour
+		glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+		draw(mesh);
+		glPopAttrib();
+	} else
+		draw(mesh);
+	glPopMatrix();
 }
 
 } // namespace yade

@@ -18,9 +18,9 @@
 
 namespace yade {
 
-YADE_PLUGIN((Superellipsoid)(Bo1_Superellipsoid_Aabb)(SuperellipsoidCollider));
+YADE_PLUGIN((Superellipsoid)(PolySuperellipsoid)(Bo1_Superellipsoid_Aabb)(SuperellipsoidCollider));
 
-void Superellipsoid::postLoad(Superellipsoid&)
+void Superellipsoid::rebuild()
 {
 	const std::string error = sqmath::validationError(toMath(halfLengths), shapeIndices[0], shapeIndices[1]);
 	if (!error.empty()) {
@@ -29,33 +29,62 @@ void Superellipsoid::postLoad(Superellipsoid&)
 		shapeIndices = Vector2r(shapeParams.s1, shapeParams.s2);
 		throw std::invalid_argument("Superellipsoid: " + error + " (previous values kept)");
 	}
-	shapeParams     = sqmath::ShapeParams { toMath(halfLengths), shapeIndices[0], shapeIndices[1] };
-	enclosingRadius = sqmath::boundingRadius(shapeParams);
+	setShape(sqmath::ShapeParams { toMath(halfLengths), shapeIndices[0], shapeIndices[1] }, Quaternionr::Identity());
 }
+
+void Superellipsoid::setShape(const sqmath::ShapeParams& params, const Quaternionr& shapeFrame)
+{
+	shapeParams     = params;
+	enclosingRadius = sqmath::boundingRadius(shapeParams);
+	frame           = shapeFrame;
+	framed          = !(shapeFrame.coeffs() == Quaternionr::Identity().coeffs());
+}
+
+sqmath::Vec3 Superellipsoid::toShapeFrame(const Vector3r& v) const { return toMath(framed ? Vector3r(frame.conjugate() * v) : v); }
+Vector3r     Superellipsoid::toBodyFrame(const sqmath::Vec3& v) const { return framed ? Vector3r(frame * toYade(v)) : toYade(v); }
 
 bool Superellipsoid::isSphere() const
 {
-	return halfLengths[0] == halfLengths[1] && halfLengths[1] == halfLengths[2] && shapeIndices[0] == 2 && shapeIndices[1] == 2;
+	return sqmath::isOrdinary(shapeParams) && halfLengths[0] == halfLengths[1] && halfLengths[1] == halfLengths[2] && shapeIndices[0] == 2
+	        && shapeIndices[1] == 2;
 }
 
 Real     Superellipsoid::volume() const { return sqmath::volume(shapeParams); }
 Vector3r Superellipsoid::principalInertia(Real density) const { return toYade(sqmath::principalInertia(shapeParams, density)); }
-Real     Superellipsoid::insideOutside(const Vector3r& p) const { return sqmath::insideOutside(shapeParams, toMath(p)); }
-Vector3r Superellipsoid::gradient(const Vector3r& p) const { return toYade(sqmath::insideOutsideGradient(shapeParams, toMath(p))); }
-Vector3r Superellipsoid::normal(const Vector3r& p) const { return toYade(sqmath::outwardNormal(shapeParams, toMath(p))); }
-Vector3r Superellipsoid::supportPoint(const Vector3r& d) const { return toYade(sqmath::supportPoint(shapeParams, toMath(d))); }
-Vector3r Superellipsoid::surfacePoint(Real eta, Real omega) const { return toYade(sqmath::surfacePoint(shapeParams, eta, omega)); }
+Real     Superellipsoid::insideOutside(const Vector3r& p) const { return sqmath::insideOutside(shapeParams, toShapeFrame(p)); }
+Vector3r Superellipsoid::gradient(const Vector3r& p) const { return toBodyFrame(sqmath::insideOutsideGradient(shapeParams, toShapeFrame(p))); }
+Vector3r Superellipsoid::normal(const Vector3r& p) const { return toBodyFrame(sqmath::outwardNormal(shapeParams, toShapeFrame(p))); }
+Vector3r Superellipsoid::supportPoint(const Vector3r& d) const { return toBodyFrame(sqmath::supportPoint(shapeParams, toShapeFrame(d))); }
+Vector3r Superellipsoid::surfacePoint(Real eta, Real omega) const { return toBodyFrame(sqmath::surfacePoint(shapeParams, eta, omega)); }
 
 boost::python::tuple Superellipsoid::surfaceMesh(int subdivisions) const
 {
 	const sqmath::SurfaceMesh mesh = sqmath::surfaceMesh(shapeParams, subdivisions);
 	boost::python::list       vertices, triangles;
 	for (const auto& v : mesh.vertices)
-		vertices.append(toYade(v));
+		vertices.append(toBodyFrame(v));
 	for (const auto& t : mesh.triangles)
 		triangles.append(boost::python::make_tuple(t[0], t[1], t[2]));
 	return boost::python::make_tuple(vertices, triangles);
 }
+
+void PolySuperellipsoid::rebuild()
+{
+	const sqmath::ShapeParams& old   = params();
+	const std::string          error = sqmath::validationError(toMath(halfLengths), toMath(negativeHalfLengths), shapeIndices[0], shapeIndices[1]);
+	if (!error.empty()) {
+		halfLengths         = toYade(old.halfLengths);
+		negativeHalfLengths = toYade(sqmath::negativeSideHalfLengths(old));
+		shapeIndices        = Vector2r(old.s1, old.s2);
+		throw std::invalid_argument("PolySuperellipsoid: " + error + " (previous values kept)");
+	}
+	const sqmath::ShapeParams      shape = sqmath::polySuperellipsoid(toMath(halfLengths), toMath(negativeHalfLengths), shapeIndices[0], shapeIndices[1]);
+	const sqmath::PrincipalInertia axes  = sqmath::principalInertiaAxes(shape, 1);
+	// The principal axes are the body's: x_body = axes^T x_shape.
+	setShape(shape, Quaternionr(Matrix3r(axes.axes.transpose())).normalized());
+}
+
+Matrix3r PolySuperellipsoid::inertiaTensor(Real density) const { return Matrix3r(sqmath::inertiaTensor(params(), density)); }
 
 Real Superellipsoid::overlapDepth(
         const Vector3r&       position,
@@ -64,7 +93,8 @@ Real Superellipsoid::overlapDepth(
         const Vector3r&       otherPosition,
         const Quaternionr&    otherOrientation) const
 {
-	const sqmath::Pose mine { toMath(position), toMath(orientation.normalized()) }, theirs { toMath(otherPosition), toMath(otherOrientation.normalized()) };
+	const sqmath::Pose mine { toMath(position), toMath(shapeOrientation(orientation.normalized())) },
+	        theirs { toMath(otherPosition), toMath(other.shapeOrientation(otherOrientation.normalized())) };
 	return sqmath::overlapDepth(shapeParams, mine, other.params(), theirs);
 }
 
@@ -97,22 +127,30 @@ namespace functorErrors {
 void Bo1_Superellipsoid_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>& bound, const Se3r& se3, const Body* body)
 {
 	functorErrors::guarded("Bo1_Superellipsoid_Aabb", [&] {
-		auto&              se = static_cast<Superellipsoid&>(*shape);
-		const Quaternionr& q  = se3.orientation;
+		auto&              se     = static_cast<Superellipsoid&>(*shape);
+		const Quaternionr& q      = se3.orientation;
+		const Quaternionr  shapeQ = se.shapeOrientation(q);
 		// A periodic cell's collider sorts in the cell's unsheared frame: the extents along the rows of the inverse shear.
 		const bool         periodic = scene->isPeriodic;
 		const sqmath::Mat3 frame    = periodic ? sqmath::Mat3(scene->cell->getUnshearTrsf()) : sqmath::Mat3::Identity();
-		Vector3r           halfSize = toYade(sqmath::supportValues(se.params(), toMath(q), frame));
+		// Extents from the centre towards +axes and -axes: the same for a mirror-symmetric shape.
+		const bool symmetric = sqmath::isMirrorSymmetric(se.params());
+		Vector3r   upper     = toYade(sqmath::supportValues(se.params(), toMath(shapeQ), frame));
+		Vector3r   lower     = symmetric ? upper : toYade(sqmath::supportValues(se.params(), toMath(shapeQ), -frame));
 		if (rotationMargin > 0) {
 			const Vector3r sphere = se.boundingRadius() * toYade(frame.rowwise().norm());
-			halfSize              = (halfSize + rotationMargin * sphere).cwiseMin(sphere);
+			upper                 = (upper + rotationMargin * sphere).cwiseMin(sphere);
+			lower                 = (lower + rotationMargin * sphere).cwiseMin(sphere);
 		}
-		if (aabbEnlargeFactor > 0) halfSize *= aabbEnlargeFactor;
+		if (aabbEnlargeFactor > 0) {
+			upper *= aabbEnlargeFactor;
+			lower *= aabbEnlargeFactor;
+		}
 		if (boundOrientations && body && size_t(body->id) < boundOrientations->size()) (*boundOrientations)[body->id] = q; // distinct ids: no race
 		if (!bound) bound = shared_ptr<Bound>(new Aabb);
 		const Vector3r centre = periodic ? scene->cell->unshearPt(se3.position) : se3.position;
-		bound->min            = centre - halfSize;
-		bound->max            = centre + halfSize;
+		bound->min            = centre - lower;
+		bound->max            = centre + upper;
 	});
 }
 
@@ -153,7 +191,8 @@ namespace {
 		for (const auto& b : *scene.bodies) {
 			if (!b || !b->shape) continue;
 			if (const auto* s = dynamic_cast<const Sphere*>(b->shape.get())) size = math::min(size, s->radius);
-			if (const auto* s = dynamic_cast<const Superellipsoid*>(b->shape.get())) size = math::min(size, s->halfLengths.minCoeff());
+			if (const auto* s = dynamic_cast<const Superellipsoid*>(b->shape.get()))
+				size = math::min(size, sqmath::smallestHalfLength(s->params()));
 		}
 		return size;
 	}

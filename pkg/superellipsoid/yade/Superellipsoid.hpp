@@ -11,12 +11,18 @@ namespace yade {
 class Superellipsoid : public Shape {
 public:
 	virtual ~Superellipsoid() = default;
-	void postLoad(Superellipsoid&);
+	void postLoad(Superellipsoid&) { rebuild(); }
 
-	// Geometry in the math library's terms (valid after postLoad) and the cached enclosing radius.
+	// Geometry in the math library's terms (valid after postLoad), in the shape's frame, and the cached enclosing radius.
 	const sqmath::ShapeParams& params() const { return shapeParams; }
 	Real                       boundingRadius() const { return enclosingRadius; }
 	bool                       isSphere() const;
+	// The rotation from the shape's frame (that of params()) to the body's, whose axes are principal axes of inertia:
+	// the identity but for a poly-super-ellipsoid with products of inertia (hasShapeFrame false then).
+	const Quaternionr& shapeFrame() const { return frame; }
+	bool               hasShapeFrame() const { return framed; }
+	// The orientation of the shape's frame for a body of orientation `bodyOrientation` (what the math's Pose takes).
+	Quaternionr shapeOrientation(const Quaternionr& bodyOrientation) const { return framed ? Quaternionr(bodyOrientation * frame) : bodyOrientation; }
 
 	Real     volume() const;
 	Vector3r principalInertia(Real density) const;
@@ -35,9 +41,19 @@ public:
 	                        const Quaternionr&    otherOrientation) const;
 
 
+protected:
+	// Remakes params() from the attributes: std::invalid_argument (the previous values kept) when they are invalid.
+	virtual void rebuild();
+	void         setShape(const sqmath::ShapeParams& params, const Quaternionr& shapeFrame);
+	// Vectors between the body's frame (Python's local coordinates) and the shape's.
+	sqmath::Vec3 toShapeFrame(const Vector3r& v) const;
+	Vector3r     toBodyFrame(const sqmath::Vec3& v) const;
+
 private:
 	sqmath::ShapeParams shapeParams;
 	Real                enclosingRadius { 0 };
+	Quaternionr         frame { Quaternionr::Identity() };
+	bool                framed { false };
 
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Superellipsoid, Shape,
@@ -54,7 +70,7 @@ private:
 		/*py*/
 		.def("volume", &Superellipsoid::volume, "Exact volume [m^3] (closed form with Beta functions).")
 		.def("principalInertia", &Superellipsoid::principalInertia, (boost::python::arg("density") = 1.0),
-		     "Exact principal moments of inertia about the local axes through the centre [kg m^2] for the given density [kg/m^3]; with the default density 1 this is the geometric inertia [m^5].")
+		     "Exact principal moments of inertia about the body's axes through the centre of mass [kg m^2] for the given density [kg/m^3]; with the default density 1 this is the geometric inertia [m^5].")
 		.def("insideOutside", &Superellipsoid::insideOutside, (boost::python::arg("point")), "Inside-outside function F [-] at a point in local coordinates [m]: < 0 inside, 0 on the surface.")
 		.def("gradient", &Superellipsoid::gradient, (boost::python::arg("point")), "Gradient of F [1/m] at a point in local coordinates [m].")
 		.def("normal", &Superellipsoid::normal, (boost::python::arg("point")), "Outward unit normal (local) of the level set of F through a local point.")
@@ -63,7 +79,10 @@ private:
 		.def("surfaceMesh", &Superellipsoid::surfaceMesh, (boost::python::arg("subdivisions") = 12),
 		     "Closed triangle mesh of the surface in local coordinates: (vertices [m] as a list of Vector3, triangles as a list of vertex index triples wound counter-clockwise seen from outside). Every edge is shared by two triangles and no vertex is repeated. The vertices are a box lattice (``subdivisions`` cells along the shortest half-length, proportionally more along the others, at most twice) projected onto the surface, evenly spread on round and blocky shapes; the enclosed volume is within 1 % of :yref:`volume<Superellipsoid.volume>` at the default 12. ValueError outside 1 to 64.")
 		.def("boundingRadius", &Superellipsoid::boundingRadius, "Radius of the smallest sphere centred on the body enclosing the shape [m].")
-		.def("isSphere", &Superellipsoid::isSphere, "True when a = b = c and s1 = s2 = 2.")
+		.def("smallestHalfLength", +[](const Superellipsoid& s) { return Real(sqmath::smallestHalfLength(s.params())); }, "The smallest half-length [m] (of the six of a :yref:`PolySuperellipsoid`).")
+		.def("isSphere", &Superellipsoid::isSphere, "True when a = b = c and s1 = s2 = 2 (never for a :yref:`PolySuperellipsoid`).")
+		.def("shapeFrame", +[](const Superellipsoid& s) { return Quaternionr(s.shapeFrame()); },
+		     "Rotation from the shape's frame (that of the half-lengths) to the body's, whose axes are principal axes of inertia: the identity but for a :yref:`PolySuperellipsoid` whose inertia tensor has products. Local coordinates of every method are the body's.")
 		.def("overlapDepth", &Superellipsoid::overlapDepth, (boost::python::arg("position"), boost::python::arg("orientation"), boost::python::arg("other"), boost::python::arg("otherPosition"), boost::python::arg("otherOrientation")),
 		     "How deep this shape, placed at position [m] with orientation (local to global), and ``other``, placed at otherPosition with otherOrientation, overlap [m]: the contact solver's depth from a cold start (the separating-axis overlap where it does not converge, which never misses an overlap), 0 when they do not overlap. For placing bodies without overlaps; ``superellipsoid.pack`` uses it.")
 	);
@@ -71,6 +90,41 @@ private:
 	REGISTER_CLASS_INDEX(Superellipsoid, Shape);
 };
 REGISTER_SERIALIZABLE(Superellipsoid);
+
+class PolySuperellipsoid : public Superellipsoid {
+public:
+	virtual ~PolySuperellipsoid() = default;
+	void postLoad(PolySuperellipsoid&) { } // Superellipsoid::postLoad, which runs first, rebuilds through rebuild()
+	// Where the eight pieces meet, body frame [m] (the body's centre is the centre of mass).
+	Vector3r octantOrigin() const { return toBodyFrame(params().octantOrigin); }
+	Matrix3r inertiaTensor(Real density) const;
+
+protected:
+	void rebuild() override;
+
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(PolySuperellipsoid, Superellipsoid,
+		"Poly-super-ellipsoid particle shape (Zhao & Zhao 2019): eight octant pieces of super-ellipsoids that share the "
+		"shape indices, each with the half-lengths of its side of each axis, :yref:`halfLengths<Superellipsoid.halfLengths>` "
+		"along +x, +y, +z and :yref:`negativeHalfLengths<PolySuperellipsoid.negativeHalfLengths>` along -x, -y, -z of the "
+		"shape's frame: continuous and convex, for eggs, grains and tablets with one domed face. The pieces meet at "
+		":yref:`octantOrigin<PolySuperellipsoid.octantOrigin>`, off the body's centre, which is the centre of mass. Where "
+		"two axes are asymmetric the inertia tensor of the shape's frame has products: the body's frame is then its principal "
+		"frame, rotated from the shape's by :yref:`shapeFrame<Superellipsoid.shapeFrame>`, and every method takes and returns "
+		"body-frame coordinates. Equal half-lengths on both sides give the super-ellipsoid's geometry (to round-off). "
+		"Build bodies with ``superellipsoid.polySuperellipsoid()``.",
+		((Vector3r, negativeHalfLengths, Vector3r(1, 1, 1), Attr::triggerPostLoad, "Half-lengths along the shape frame's -x, -y, -z axes [m] (:yref:`halfLengths<Superellipsoid.halfLengths>` along +x, +y, +z)."))
+		,
+		/*ctor*/ createIndex(); rebuild();,
+		/*py*/
+		.def("octantOrigin", &PolySuperellipsoid::octantOrigin, "Where the eight pieces meet, in the body's frame [m] (its origin is the centre of mass).")
+		.def("inertiaTensor", &PolySuperellipsoid::inertiaTensor, (boost::python::arg("density") = 1.0),
+		     "Inertia tensor about the centre of mass in the shape's frame [kg m^2] for the given density [kg/m^3]: with products of inertia where two axes are asymmetric; its eigenvalues are :yref:`principalInertia<Superellipsoid.principalInertia>`.")
+	);
+	// clang-format on
+	REGISTER_CLASS_INDEX(PolySuperellipsoid, Superellipsoid);
+};
+REGISTER_SERIALIZABLE(PolySuperellipsoid);
 
 class Bo1_Superellipsoid_Aabb : public BoundFunctor {
 public:

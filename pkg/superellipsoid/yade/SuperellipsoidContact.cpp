@@ -16,10 +16,14 @@ YADE_PLUGIN((SuperellipsoidGeom)(Ig2_Superellipsoid_Base)(Ig2_Superellipsoid_New
 CREATE_LOGGER(Ig2_Superellipsoid_Newton);
 
 namespace {
+	// A placed body in the math's terms: a sphere, and a super-ellipsoid oriented as its shape's frame (shapeOrientation).
 	sqmath::Pose poseOf(const State& s, const Vector3r& shift = Vector3r::Zero()) { return { toMath(s.pos + shift), toMath(s.ori) }; }
+	sqmath::Pose poseOf(const Superellipsoid& shape, const State& s, const Vector3r& shift = Vector3r::Zero())
+	{
+		return { toMath(s.pos + shift), toMath(shape.shapeOrientation(s.ori)) };
+	}
+	const Superellipsoid& superellipsoidOf(const shared_ptr<Shape>& s) { return static_cast<const Superellipsoid&>(*s); }
 
-	const sqmath::ShapeParams& paramsOf(const shared_ptr<Shape>& s) { return static_cast<const Superellipsoid&>(*s).params(); }
-	Real                       boundingRadiusOf(const shared_ptr<Shape>& s) { return static_cast<const Superellipsoid&>(*s).boundingRadius(); }
 
 	sqmath::ShapeParams sphereAsSuperellipsoid(Real radius) { return { sqmath::Vec3(radius, radius, radius), 2, 2 }; }
 
@@ -223,7 +227,9 @@ namespace {
 	bool solvePair(
 	        Functor&                       functor,
 	        const sqmath::ShapeParams&     p1,
+	        const sqmath::Pose&            pose1,
 	        const sqmath::ShapeParams&     p2,
+	        const sqmath::Pose&            pose2,
 	        bool                           sphere1, // body 1 is a sphere (constant curvature)
 	        Real                           sizeScale,
 	        const State&                   s1,
@@ -232,7 +238,6 @@ namespace {
 	        bool                           force,
 	        const shared_ptr<Interaction>& c)
 	{
-		const sqmath::Pose pose1 = poseOf(s1), pose2 = poseOf(s2, shift2);
 		const sqmath::Vec3 previousNormal = c->geom ? toMath(static_cast<const SuperellipsoidGeom&>(*c->geom).normal) : sqmath::Vec3::Zero();
 		if (!force && !c->isReal() && !sqmath::mayOverlap(p1, pose1, p2, pose2, 0, previousNormal)) return false;
 		sqmath::PairWarmStart warm    = warmStartOf(c->geom);
@@ -243,7 +248,7 @@ namespace {
 		sqmath::HertzRadii                radii {};
 		std::optional<sqmath::HertzRadii> kept;
 		if (contact.depth > 0) { // also an existing contact that the solver no longer calls overlapping: the law acts on depth
-			const Real reach = functor.hertzRadiiTolerance * std::min(p1.halfLengths.minCoeff(), p2.halfLengths.minCoeff());
+			const Real reach = functor.hertzRadiiTolerance * std::min(sqmath::smallestHalfLength(p1), sqmath::smallestHalfLength(p2));
 			if (solved) kept = keptRadii(c, warm.local1, warm.local2, reach);
 			if (kept) {
 				radii = *kept;
@@ -280,8 +285,9 @@ bool Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom::go(
         const shared_ptr<Interaction>& c)
 {
 	return functorErrors::guarded("Ig2_Superellipsoid_Superellipsoid_SuperellipsoidGeom", [&] {
-		const Real sizeScale = std::min(boundingRadiusOf(shape1), boundingRadiusOf(shape2));
-		return solvePair(*this, paramsOf(shape1), paramsOf(shape2), false, sizeScale, s1, s2, shift2, force, c);
+		const Superellipsoid &b1 = superellipsoidOf(shape1), &b2 = superellipsoidOf(shape2);
+		const Real            sizeScale = std::min(b1.boundingRadius(), b2.boundingRadius());
+		return solvePair(*this, b1.params(), poseOf(b1, s1), b2.params(), poseOf(b2, s2, shift2), false, sizeScale, s1, s2, shift2, force, c);
 	});
 }
 
@@ -295,9 +301,11 @@ bool Ig2_Sphere_Superellipsoid_SuperellipsoidGeom::go(
         const shared_ptr<Interaction>& c)
 {
 	return functorErrors::guarded("Ig2_Sphere_Superellipsoid_SuperellipsoidGeom", [&] {
-		const Real radius    = static_cast<const Sphere&>(*shape1).radius;
-		const Real sizeScale = std::min(radius, boundingRadiusOf(shape2));
-		return solvePair(*this, sphereAsSuperellipsoid(radius), paramsOf(shape2), true, sizeScale, s1, s2, shift2, force, c);
+		const Real            radius    = static_cast<const Sphere&>(*shape1).radius;
+		const Superellipsoid& b2        = superellipsoidOf(shape2);
+		const Real            sizeScale = std::min(radius, b2.boundingRadius());
+		return solvePair(
+		        *this, sphereAsSuperellipsoid(radius), poseOf(s1), b2.params(), poseOf(b2, s2, shift2), true, sizeScale, s1, s2, shift2, force, c);
 	});
 }
 
@@ -332,15 +340,16 @@ bool Ig2_Sphere_Sphere_SuperellipsoidGeom::go(
 /* Boundaries: analytic, body 1 is flat (zero curvature) */
 
 namespace {
-	// A particle as the boundary functors see it: its shape in the math library's terms, its bounding radius, and
-	// whether it is a sphere (constant curvature).
+	// A particle as the boundary functors see it: its shape in the math library's terms, its bounding radius, whether
+	// it is a sphere (constant curvature), and the super-ellipsoid (none for a sphere).
 	struct Particle {
-		sqmath::ShapeParams params;
-		Real                boundingRadius;
-		bool                isSphere;
+		sqmath::ShapeParams   params;
+		Real                  boundingRadius;
+		bool                  isSphere;
+		const Superellipsoid* shape;
 	};
-	Particle particleOf(const Superellipsoid& s) { return { s.params(), s.boundingRadius(), false }; }
-	Particle particleOf(const Sphere& s) { return { sphereAsSuperellipsoid(s.radius), s.radius, true }; }
+	Particle particleOf(const Superellipsoid& s) { return { s.params(), s.boundingRadius(), false, &s }; }
+	Particle particleOf(const Sphere& s) { return { sphereAsSuperellipsoid(s.radius), s.radius, true, nullptr }; }
 
 	template <class Functor>
 	bool storeBoundaryContact(
@@ -360,8 +369,8 @@ namespace {
 			return c->isReal();
 		}
 		// The boundary is flat: the radii depend on the particle's point only.
-		const sqmath::Vec3       local = pose.orientation.conjugate() * (contact.point2 - pose.position);
-		const auto               kept = keptRadii(c, sqmath::Vec3::Zero(), local, functor.hertzRadiiTolerance * particle.params.halfLengths.minCoeff());
+		const sqmath::Vec3 local = pose.orientation.conjugate() * (contact.point2 - pose.position);
+		const auto         kept  = keptRadii(c, sqmath::Vec3::Zero(), local, functor.hertzRadiiTolerance * sqmath::smallestHalfLength(particle.params));
 		const sqmath::HertzRadii radii = kept ? *kept
 		                                      : functor.hertzRadiiFor(
 		                                              sqmath::ContactSurface {},
@@ -457,7 +466,7 @@ namespace {
 	        bool                           force,
 	        const shared_ptr<Interaction>& c)
 	{
-		const sqmath::Pose pose = poseOf(s2, shift2);
+		const sqmath::Pose pose = particle.shape ? poseOf(*particle.shape, s2, shift2) : poseOf(s2, shift2);
 		if constexpr (std::is_same_v<BoundaryShape, Facet>) {
 			const Triangle t = globalTriangle(static_cast<const Facet&>(boundary), s1);
 			if (!c->isReal() && !force && provenApart(functor, t, particle, pose, *c)) return false;
