@@ -19,7 +19,11 @@
 #     over 5 000 steps (the poly code paths differ by round-off only);
 # (f) bad input: wrong counts, non-positive or NaN half-lengths, shape indices outside [2, 10] raise ValueError or
 #     TypeError naming the problem, and an invalid attribute keeps the previous values;
-# (g) text export and import give back the same bodies (shape, pose, mass, inertia).
+# (g) text export and import give back the same bodies (shape, pose, mass, inertia);
+# (h) the surface mesh (GUI, VTK) of each shape is closed, its vertices on the surface (the gauge here, 1e-12), wound
+#     outwards, and it encloses the volume within 1 % (inscribed in the convex shape: 0 to -1 %; -0.4 to -0.6 % measured);
+# (i) in a periodic cell, pairs that touch across a face have the depth of the same pair side by side in an open scene
+#     (to 1e-12 of the size: the cell shifts one body by its period, which rounds).
 import math
 
 O.reset()
@@ -40,7 +44,7 @@ def _polyCheck():
 	import numpy as np
 	from yade import utils
 	from yade.wrapper import FrictMat, PolySuperellipsoid
-	from yade.minieigenHP import Quaternion, Vector3
+	from yade.minieigenHP import Matrix3, Quaternion, Vector3
 	from superellipsoid import criticalTimeStep, engines, polySuperellipsoid, superellipsoid
 	from superellipsoid.export import textExport, textImport
 	from superellipsoid.measures import kineticEnergy
@@ -78,12 +82,14 @@ def _polyCheck():
 		frame, origin = frameOf(shape)
 		return y @ np.array(frame.toRotationMatrix()).T + np.array(origin)
 
+	def fromBody(shape, x):
+		"""Body-frame points -> about the octant origin, in the shape's frame."""
+		frame, origin = frameOf(shape)
+		return (x - np.array(origin)) @ np.array(frame.toRotationMatrix())
+
 	def toPieces(body, x):
 		"""Global points -> about the body's octant origin, in its shape's frame."""
-		state = body.state
-		frame, origin = frameOf(body.shape)
-		rotation = np.array((state.ori * frame).toRotationMatrix())
-		return (x - np.array(state.ori * origin) - np.array(state.pos)) @ rotation
+		return fromBody(body.shape, (x - np.array(body.state.pos)) @ np.array(body.state.ori.toRotationMatrix()))
 
 	def globalSurface(body, half, indices, n=60):
 		local = toBody(body.shape, surface(half, indices, n))
@@ -300,6 +306,51 @@ def _polyCheck():
 		        "imported mass or inertia differs"
 		)
 	print("checkPolySuperellipsoid: (g) text export and import give back %d poly-super-ellipsoids" % len(read))
+
+	# (h) surface meshes (the GUI's and ParaView's)
+	for name, (half, indices) in SHAPES.items():
+		shape = polySuperellipsoid((0, 0, 0), half, indices).shape
+		vertices, triangles = shape.surfaceMesh(12)
+		v, t = np.array([list(x) for x in vertices]), np.array(triangles)
+		edges = {}
+		for a, b, c in t:
+			for edge in ((a, b), (b, c), (c, a)):
+				edges[tuple(sorted(edge))] = edges.get(tuple(sorted(edge)), 0) + 1
+		check(set(edges.values()) == {2}, "%s: the mesh is not closed (edges shared by %s triangles)" % (name, sorted(set(edges.values()))))
+		onSurface = gauge(fromBody(shape, v), half, indices)
+		check(np.abs(onSurface - 1).max() < 1e-12, "%s: mesh vertices off the surface by %g in the gauge" % (name, np.abs(onSurface - 1).max()))
+		enclosed = np.einsum('ij,ij->i', v[t[:, 0]], np.cross(v[t[:, 1]], v[t[:, 2]])).sum() / 6
+		check(
+		        -0.01 < enclosed / shape.volume() - 1 <= 0,
+		        "%s: the mesh encloses %g of the volume (inscribed: within 1 %%)" % (name, enclosed / shape.volume())
+		)
+	print("checkPolySuperellipsoid: (h) surface meshes closed, on the surface, wound outwards, within 1 % of the volume")
+
+	# (i) a periodic cell: contacts across its faces are those of the pair placed side by side in an open scene
+	def acrossFaces(periodic):
+		newScene()
+		size = 0.08
+		if periodic:
+			O.periodic = True
+			O.cell.hSize = Matrix3(size, 0, 0, 0, size, 0, 0, 0, size)
+		ids, rng = [], random.Random(11)
+		for k in range(6):
+			half, indices = SHAPES[sorted(SHAPES)[k % 3]]
+			near = Vector3(0.004 + 0.001 * k, 0.005 + 0.007 * k, 0.025)
+			a = polySuperellipsoid(near, half, indices, orientation=uniformRotation(rng))
+			b = polySuperellipsoid(near + Vector3(size - 0.016, 0.003, 0), half, indices, orientation=uniformRotation(rng))
+			if not periodic:
+				b.state.pos -= Vector3(size, 0, 0)  # its image on the other side of the face x = 0
+			ids.append((O.bodies.append(a), O.bodies.append(b)))
+		O.dt = 1e-9
+		O.step()
+		return [O.interactions[i, j].geom.penetrationDepth if O.interactions.has(i, j) and O.interactions[i, j].isReal else None for i, j in ids]
+
+	inCell, open_ = acrossFaces(True), acrossFaces(False)
+	check(sum(d is not None for d in open_) >= 4, "only %d of the 6 open pairs touch" % sum(d is not None for d in open_))
+	for d0, d1 in zip(inCell, open_):
+		check((d0 is None) == (d1 is None) and (d0 is None or abs(d0 - d1) <= 1e-12 * 0.01), "periodic depth %r, open %r" % (d0, d1))
+	print("checkPolySuperellipsoid: (i) a periodic cell's contacts across its faces are the open scene's (%d pairs)" % sum(d is not None for d in open_))
 
 
 _polyCheck()

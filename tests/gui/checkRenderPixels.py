@@ -1,5 +1,6 @@
 # -*- coding: utf-8
-# The GUI draws super-ellipsoids: a saved scene of three super-ellipsoids (elongated, blocky, flat), a 5-sphere clump,
+# The GUI draws super-ellipsoids: a saved scene of two super-ellipsoids (elongated, blocky), a poly-super-ellipsoid
+# (a tablet, flat with one domed face: 2.3 times as wide as tall, not 1.6 or 4.7 as either face doubled), a 5-sphere clump,
 # a sphere and a facet floor, each particle in its own saturated colour on a white background, rendered by
 # scripts/render.py under Xvfb from the front. Every particle must appear as a blob of its colour, in the left-to-right
 # order of the particles' x positions, with the elongated particle wider than tall (its long axis is x); a copy of
@@ -32,7 +33,7 @@ BENCH_RENDER = os.path.join(HERE, '..', '..', 'scripts', 'bench', 'bench_render.
 PARTICLES = [  # name, builder call (Python run inside yade), colour, x position [m]
         ('elongated', "superellipsoid((-0.06, 0, 0.012), (0.02, 0.01, 0.01), color=(1, 0, 0))", (1, 0, 0), -0.06),
         ('blocky', "superellipsoid((-0.015, 0, 0.012), (0.012, 0.012, 0.012), (6, 6), color=(0, 1, 0))", (0, 1, 0), -0.015),
-        ('flat', "superellipsoid((0.025, 0, 0.012), (0.014, 0.014, 0.007), color=(0, 0, 1))", (0, 0, 1), 0.025),
+        ('tablet', "polySuperellipsoid((0.025, 0, 0.012), (0.014, 0.014, 0.014, 0.014, 0.009, 0.003), color=(0, 0, 1))", (0, 0, 1), 0.025),
         ('wire', "superellipsoid((-0.015, 0, 0.05), (0.012, 0.012, 0.012), (6, 6), color=(0, 1, 1), wire=True)", (0, 1, 1), -0.015),
 ]
 YADE_DRAWN = [
@@ -40,7 +41,7 @@ YADE_DRAWN = [
         ('sphere', "sphere((0.1, 0, 0.012), 0.009, color=(1, 0, 1))", (1, 0, 1), 0.1),
 ]
 SCENE = """
-from superellipsoid import superellipsoid, multisphere
+from superellipsoid import multisphere, polySuperellipsoid, superellipsoid
 from yade.utils import sphere
 from yade import geom
 for body in [%s]:
@@ -131,6 +132,8 @@ def main():
 		centres.append((x, columns.mean(), name))
 		if name == 'elongated' and not np.ptp(columns) > 1.5 * np.ptp(rows):
 			fail("the elongated particle spans %d x %d pixels: it should be about twice as wide as tall" % (np.ptp(columns), np.ptp(rows)))
+		if name == 'tablet' and not 2.0 < np.ptp(columns) / np.ptp(rows) < 2.7:
+			fail("the tablet spans %d x %d pixels: 0.028 m wide and 0.012 m tall (its sides 0.009 and 0.003 m) is 2.3" % (np.ptp(columns), np.ptp(rows)))
 	counts = {name: blob(drawn, colour).sum() for name, _, colour, _ in PARTICLES}
 	if not 0.1 < counts["wire"] / counts["blocky"] < 0.7:
 		fail("the wireframe particle covers %d pixels, the solid one %d: wire is not honoured" % (counts['wire'], counts['blocky']))
