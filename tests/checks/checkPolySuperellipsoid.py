@@ -23,7 +23,8 @@
 # (h) the surface mesh (GUI, VTK) of each shape is closed, its vertices on the surface (the gauge here, 1e-12), wound
 #     outwards, and it encloses the volume within 1 % (inscribed in the convex shape: 0 to -1 %; -0.4 to -0.6 % measured);
 # (i) in a periodic cell, pairs that touch across a face have the depth of the same pair side by side in an open scene
-#     (to 1e-12 of the size: the cell shifts one body by its period, which rounds).
+#     (to 1e-12 of the size: the cell shifts one body by its period, which rounds);
+# (j) O.save and O.load give back the same shapes (volume, bounding radius, octant origin, frame, support point).
 import math
 
 O.reset()
@@ -351,6 +352,31 @@ def _polyCheck():
 	for d0, d1 in zip(inCell, open_):
 		check((d0 is None) == (d1 is None) and (d0 is None or abs(d0 - d1) <= 1e-12 * 0.01), "periodic depth %r, open %r" % (d0, d1))
 	print("checkPolySuperellipsoid: (i) a periodic cell's contacts across its faces are the open scene's (%d pairs)" % sum(d is not None for d in open_))
+
+	# (j) saved and loaded: the same shapes (the attributes are read before the shape is rebuilt)
+	newScene()
+	saved = [
+	        O.bodies.append(polySuperellipsoid((0.04 * k, 0, 0), half, indices, orientation=uniformRotation(random.Random(k))))
+	        for k, (half, indices) in enumerate(SHAPES.values())
+	]
+	before = [
+	        (
+	                O.bodies[i].shape.volume(), O.bodies[i].shape.boundingRadius(), O.bodies[i].shape.octantOrigin(), O.bodies[i].shape.shapeFrame(),
+	                O.bodies[i].shape.supportPoint(Vector3(1, 2, 3))
+	        ) for i in saved
+	]
+	path = os.path.join(tempfile.mkdtemp(prefix='checkPolySuperellipsoid'), 'scene.yade.gz')
+	O.save(path)
+	O.reset()
+	O.load(path)
+	after = [
+	        (
+	                O.bodies[i].shape.volume(), O.bodies[i].shape.boundingRadius(), O.bodies[i].shape.octantOrigin(), O.bodies[i].shape.shapeFrame(),
+	                O.bodies[i].shape.supportPoint(Vector3(1, 2, 3))
+	        ) for i in saved
+	]
+	check(before == after, "a loaded scene's shapes differ:\n%s\n%s" % (before, after))
+	print("checkPolySuperellipsoid: (j) O.save and O.load keep the shapes")
 
 
 _polyCheck()

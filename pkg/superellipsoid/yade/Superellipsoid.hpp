@@ -11,7 +11,11 @@ namespace yade {
 class Superellipsoid : public Shape {
 public:
 	virtual ~Superellipsoid() = default;
-	void postLoad(Superellipsoid&) { rebuild(); }
+	// Loading a derived shape calls this before the derived attributes are read: the derived postLoad rebuilds it.
+	void postLoad(Superellipsoid&)
+	{
+		if (getClassIndex() == getClassIndexStatic()) rebuild();
+	}
 
 	// Geometry in the math library's terms (valid after postLoad), in the shape's frame, and the cached enclosing radius.
 	const sqmath::ShapeParams& params() const { return shapeParams; }
@@ -94,7 +98,7 @@ REGISTER_SERIALIZABLE(Superellipsoid);
 class PolySuperellipsoid : public Superellipsoid {
 public:
 	virtual ~PolySuperellipsoid() = default;
-	void postLoad(PolySuperellipsoid&) { } // Superellipsoid::postLoad, which runs first, rebuilds through rebuild()
+	void postLoad(PolySuperellipsoid&) { rebuild(); }
 	// Where the eight pieces meet, body frame [m] (the body's centre is the centre of mass).
 	Vector3r octantOrigin() const { return toBodyFrame(params().octantOrigin); }
 	Matrix3r inertiaTensor(Real density) const;
