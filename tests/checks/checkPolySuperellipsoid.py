@@ -34,7 +34,7 @@ from superellipsoid.devtools.testing import check, uniformRotation
 SHAPES = {
         'egg': ((0.010, 0.010, 0.010, 0.010, 0.012, 0.018), (2.0, 2.0)),
         'tablet': ((0.008, 0.008, 0.008, 0.008, 0.003, 0.0015), (2.0, 4.0)),
-        'grain': ((0.011, 0.007, 0.009, 0.006, 0.008, 0.005), (3.0, 2.5)),
+        'grain': ((0.012, 0.004, 0.010, 0.005, 0.009, 0.004), (3.0, 2.5)),
 }
 
 
@@ -339,7 +339,7 @@ def _polyCheck():
 			half, indices = SHAPES[sorted(SHAPES)[k % 3]]
 			near = Vector3(0.004 + 0.001 * k, 0.005 + 0.007 * k, 0.025)
 			a = polySuperellipsoid(near, half, indices, orientation=uniformRotation(rng))
-			b = polySuperellipsoid(near + Vector3(size - 0.016, 0.003, 0), half, indices, orientation=uniformRotation(rng))
+			b = polySuperellipsoid(near + Vector3(size - 0.013, 0.003, 0), half, indices, orientation=uniformRotation(rng))
 			if not periodic:
 				b.state.pos -= Vector3(size, 0, 0)  # its image on the other side of the face x = 0
 			ids.append((O.bodies.append(a), O.bodies.append(b)))

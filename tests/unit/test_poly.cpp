@@ -7,6 +7,7 @@
 #include "PairContact.hpp"
 #include "SurfaceMesh.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -453,6 +454,29 @@ TEST(PolyMass, PrincipalAxesDiagonaliseTheTensor)
 		EXPECT_LT((m.axes * m.moments.asDiagonal() * m.axes.transpose() - I).norm(), 1e-12 * I.norm());
 		EXPECT_EQ(principalInertia(p, 2500), m.moments);
 		EXPECT_GT(m.moments.minCoeff(), 0);
+	}
+}
+
+TEST(PolyMass, PrincipalAxesAreTheNearestToTheBodyAxes)
+{
+	// Of the 24 rotations made of the principal axes (each order, each way), the one returned turns least from the
+	// body's frame (largest trace), and it diagonalises the tensor.
+	std::mt19937 rng(6);
+	for (int k = 0; k < 50; ++k) {
+		const ShapeParams      p = randomPoly(rng);
+		const Mat3             I = inertiaTensor(p, 1);
+		const PrincipalInertia m = principalInertiaAxes(p, 1);
+		if (I.isDiagonal(0)) continue;
+		int order[3] = { 0, 1, 2 };
+		do {
+			for (int signs = 0; signs < 8; ++signs) {
+				Mat3 other;
+				for (int c = 0; c < 3; ++c)
+					other.col(c) = (signs >> c & 1 ? -1.0 : 1.0) * m.axes.col(order[c]);
+				if (other.determinant() > 0) EXPECT_LE(other.trace(), m.axes.trace() + 1e-12) << k;
+			}
+		} while (std::next_permutation(order, order + 3));
+		EXPECT_LT((m.axes * m.moments.asDiagonal() * m.axes.transpose() - I).norm(), 1e-12 * I.norm());
 	}
 }
 

@@ -445,9 +445,22 @@ PrincipalInertia principalInertiaAxes(const ShapeParams& p, double density)
 	const Mat3 I = inertiaTensor(p, density);
 	if (I.isDiagonal(0)) return { I.diagonal(), Mat3::Identity() };
 	const Eigen::SelfAdjointEigenSolver<Mat3> eigen(I);
-	Mat3                                      axes = eigen.eigenvectors();
-	if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
-	return { eigen.eigenvalues(), axes };
+	// Of the rotations whose columns are the principal axes (in any order, either way), the smallest turn from the body's
+	// frame: the largest trace. Not the solver's order and signs, which may make it a half-turn.
+	PrincipalInertia best { Vec3::Zero(), Mat3::Zero() };
+	double           bestTrace = -4;
+	int              order[3]  = { 0, 1, 2 };
+	do {
+		for (int signs = 0; signs < 8; ++signs) {
+			Mat3 axes;
+			for (int k = 0; k < 3; ++k)
+				axes.col(k) = (signs >> k & 1 ? -1.0 : 1.0) * eigen.eigenvectors().col(order[k]);
+			if (axes.determinant() < 0 || axes.trace() <= bestTrace) continue;
+			bestTrace = axes.trace();
+			best      = { Vec3(eigen.eigenvalues()[order[0]], eigen.eigenvalues()[order[1]], eigen.eigenvalues()[order[2]]), axes };
+		}
+	} while (std::next_permutation(order, order + 3));
+	return best;
 }
 
 Vec3 principalInertia(const ShapeParams& p, double density) { return principalInertiaAxes(p, density).moments; }
