@@ -133,7 +133,10 @@ def main():
 		if name == 'elongated' and not np.ptp(columns) > 1.5 * np.ptp(rows):
 			fail("the elongated particle spans %d x %d pixels: it should be about twice as wide as tall" % (np.ptp(columns), np.ptp(rows)))
 		if name == 'tablet' and not 2.0 < np.ptp(columns) / np.ptp(rows) < 2.7:
-			fail("the tablet spans %d x %d pixels: 0.028 m wide and 0.012 m tall (its sides 0.009 and 0.003 m) is 2.3" % (np.ptp(columns), np.ptp(rows)))
+			fail(
+			        "the tablet spans %d x %d pixels: 0.028 m wide and 0.012 m tall (its sides 0.009 and 0.003 m) is 2.3" %
+			        (np.ptp(columns), np.ptp(rows))
+			)
 	counts = {name: blob(drawn, colour).sum() for name, _, colour, _ in PARTICLES}
 	if not 0.1 < counts["wire"] / counts["blocky"] < 0.7:
 		fail("the wireframe particle covers %d pixels, the solid one %d: wire is not honoured" % (counts['wire'], counts['blocky']))
