@@ -53,7 +53,7 @@ from yade import O
 from yade.minieigenHP import Quaternion, Vector3
 from yade.wrapper import PyRunner, Sphere, Superellipsoid
 
-from .bodies import _material, _vector, superellipsoid, superellipsoidShape
+from .bodies import _body, _material, _vector, polySuperellipsoidShape, superellipsoid, superellipsoidShape
 from .multisphere import multisphere, multisphereMembers
 
 MODELS = ('se', 'ms')
@@ -120,16 +120,19 @@ class _Shape:
 			raise ValueError("%s must be (weight, halfLengths, shapeIndices), got %r" % (where, entry))
 		weight, halfLengths, shapeIndices = entry
 		self.weight = _positiveFloat(weight, where + ' weight')
+		self.poly = hasattr(halfLengths, '__len__') and not isinstance(halfLengths, (str, bytes)) and len(halfLengths) == 6
 		try:
-			self.shape = superellipsoidShape(halfLengths, shapeIndices)
+			self.shape = polySuperellipsoidShape(halfLengths, shapeIndices) if self.poly else superellipsoidShape(halfLengths, shapeIndices)
 		except (TypeError, ValueError) as error:
 			raise ValueError("%s: %s" % (where, error)) from None
-		self.halfLengths = np.array(self.shape.halfLengths)
+		self.halfLengths = np.array([float(h) for h in halfLengths]) if self.poly else np.array(self.shape.halfLengths)
 		self.shapeIndices = tuple(float(s) for s in self.shape.shapeIndices)
 		self.isSphere = bool(self.shape.isSphere())
 		self.volume = self.shape.volume()
 		self.model = model
 		if model == 'ms':
+			if self.poly:
+				raise ValueError("%s: model 'ms' approximates ellipsoids, not poly-super-ellipsoids (six half-lengths)" % where)
 			if self.shapeIndices != (2.0, 2.0):
 				raise ValueError("%s: model 'ms' approximates ellipsoids, shapeIndices must be (2, 2), got %r" % (where, shapeIndices))
 			self.nSpheres = 1 if self.isSphere else nSpheres
@@ -140,7 +143,9 @@ class _Shape:
 		else:
 			self.nSpheres = 0
 			self.radius = self.partRadius = float(self.shape.boundingRadius())
-		self.inscribed = float(self.halfLengths.min())
+		# a ball about the centre inside the shape: about the point where a poly-super-ellipsoid's pieces meet, each
+		# piece holds the ball of its smallest half-length
+		self.inscribed = float(self.shape.smallestHalfLength() - (self.shape.octantOrigin().norm() if self.poly else 0))
 
 	def describe(self):
 		"""(halfLengths, shapeIndices) as lists, for messages and a factory's saved settings."""
@@ -156,6 +161,8 @@ class _Shape:
 			if self.model == 'ms':
 				offsets = np.einsum('bij,mj->bmi', rotation, self.memberCentres)
 				extents = (np.abs(offsets) + np.array(self.memberRadii)[None, :, None]).max(axis=1)
+			elif self.poly:
+				offsets, extents = None, self._polyExtents(q)
 			else:
 				offsets, extents = None, supportExtents(rotation, self.halfLengths, self.shapeIndices)
 			fits = (2 * extents <= room[None, :]).all(axis=1)
@@ -167,6 +174,17 @@ class _Shape:
 				return poses
 			q = _randomQuaternions(rng, sum(1 for p in poses if p is None))
 		raise ValueError("shapes: %r does not fit in the box (edges %r m) in 1000 random orientations" % (self.describe(), tuple(room)))
+
+	def _polyExtents(self, q):
+		"""The larger of a poly-super-ellipsoid's extents towards +axis and -axis for each orientation (rows w, x, y, z):
+		the box of that half-size about the centre holds it."""
+		extents = np.empty((len(q), 3))
+		for n, (w, x, y, z) in enumerate(q):
+			orientation = Quaternion(w, x, y, z)
+			for k in range(3):
+				local = [orientation.conjugate() * (sign * Vector3.Unit(k)) for sign in (1, -1)]
+				extents[n, k] = max(d.dot(self.shape.supportPoint(d)) for d in local)
+		return extents
 
 
 def _randomQuaternions(rng, count):
@@ -464,7 +482,10 @@ class _Placer:
 				for memberId in clump.shape.members:
 					O.bodies[memberId].state.vel = velocity
 			return clumpId
-		body = superellipsoid(centre, s.halfLengths, s.shapeIndices, orientation=orientation, material=d.material, color=color)
+		if s.poly:
+			body = _body(polySuperellipsoidShape(s.halfLengths, s.shapeIndices), centre, orientation, d.material, False, color, False, 1)
+		else:
+			body = superellipsoid(centre, s.halfLengths, s.shapeIndices, orientation=orientation, material=d.material, color=color)
 		if velocity is not None:
 			body.state.vel = velocity
 		return O.bodies.append(body)
@@ -479,7 +500,9 @@ def cloud(lower, upper, count, shapes, seed=1, model='se', nSpheres=5, material=
 	:param int count: number of particles, >= 0.
 	:param shapes: the number-weighted distribution: a non-empty list of ``(weight, halfLengths, shapeIndices)``, weight
 	   > 0 [-] (normalised: the fraction of the particles of that entry is weight / sum of the weights), halfLengths
-	   (a, b, c) [m] and shapeIndices (s1, s2) [-] as in :func:`superellipsoid.superellipsoid` (2 to 10).
+	   (a, b, c) [m] and shapeIndices (s1, s2) [-] as in :func:`superellipsoid.superellipsoid` (2 to 10); six
+	   halfLengths (+x, -x, +y, -y, +z, -z) make poly-super-ellipsoids (:func:`superellipsoid.polySuperellipsoid`, the
+	   orientations those of their body frames; model 'se' only).
 	:param int seed: seed of the random generator (numpy's default); the same seed and scene give the same cloud.
 	:param str model: 'se' (super-ellipsoid bodies) or 'ms' (clumps of `nSpheres` spheres built by
 	   :func:`superellipsoid.multisphere`, ellipsoids only: shapeIndices (2, 2); a sphere entry gets one sphere).

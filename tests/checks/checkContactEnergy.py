@@ -24,7 +24,7 @@ import math
 
 O.reset()
 
-from superellipsoid.devtools.testing import check, gasParticleShape, slowCheck, uniformRotation
+from superellipsoid.devtools.testing import check, gasParticleShape, headOnCollision, slowCheck, uniformRotation
 
 
 def _seEnergyCheck():
@@ -41,11 +41,6 @@ def _seEnergyCheck():
 		O.materials.append(FrictMat(young=E, poisson=nu, density=rho, frictionAngle=math.atan(friction)))
 		O.engines = engines(gravity=(0, 0, 0), restitution=1.0, rollingFriction=rollingFriction)
 
-	def extent(body, direction):
-		"""Support value of a body along a global unit direction [m]."""
-		local = body.state.ori.conjugate() * direction
-		return local.dot(body.shape.supportPoint(local))
-
 	def collision(rng, dtFactor):
 		"""Kinetic energy after / before - 1 of one random elastic collision."""
 		newScene()
@@ -57,22 +52,12 @@ def _seEnergyCheck():
 			shapes.append((half, (rng.uniform(2, 10), rng.uniform(2, 10)), uniformRotation(rng)))
 		a = superellipsoid((0, 0, 0), shapes[0][0], shapes[0][1], orientation=shapes[0][2])
 		b = superellipsoid((0, 0, 0), shapes[1][0], shapes[1][1], orientation=shapes[1][2])
-		offset = Vector3(0, rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)) * min(min(shapes[0][0]), min(shapes[1][0]))
+		small = min(min(shapes[0][0]), min(shapes[1][0]))
+		offset = Vector3(0, rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)) * small
 		# body b starts where the support extents along x leave a gap of 5 % of the smaller half-length
-		gap = 0.05 * min(min(shapes[0][0]), min(shapes[1][0]))
-		b.state.pos = Vector3(extent(a, Vector3(1, 0, 0)) + extent(b, Vector3(-1, 0, 0)) + gap, 0, 0) + offset
-		ids = O.bodies.append([a, b])
-		O.bodies[ids[0]].state.vel, O.bodies[ids[1]].state.vel = Vector3(1, 0, 0), Vector3(-1, 0, 0)
-		O.dt = dtFactor * criticalTimeStep(impactVelocity=2.0)
-		before, touched = kineticEnergy(ids), False
-		for step in range(200000):
-			O.step()
-			contacts = sum(1 for I in O.interactions if I.isReal)
-			touched = touched or contacts > 0
-			if touched and contacts == 0:
-				break
-		check(touched, "collision %s: the bodies never touched" % (shapes,))
-		return kineticEnergy(ids) / before - 1
+		_, change = headOnCollision(a, b, offset, 0.05 * small, dtFactor)
+		check(change is not None, "collision %s: the bodies never touched" % (shapes,))
+		return change
 
 	# (a)
 	worst, worstFine = 0.0, 0.0

@@ -24,12 +24,14 @@
 #     outwards, and it encloses the volume within 1 % (inscribed in the convex shape: 0 to -1 %; -0.4 to -0.6 % measured);
 # (i) in a periodic cell, pairs that touch across a face have the depth of the same pair side by side in an open scene
 #     (to 1e-12 of the size: the cell shifts one body by its period, which rounds);
-# (j) O.save and O.load give back the same shapes (volume, bounding radius, octant origin, frame, support point).
+# (j) O.save and O.load give back the same shapes (volume, bounding radius, octant origin, frame, support point);
+# (k) pack.cloud of eggs, grains and super-ellipsoids: every sampled surface point inside the box, the mass the shape's,
+#     and no sampled surface point of one particle inside another (the pairs whose enclosing spheres meet).
 import math
 
 O.reset()
 
-from superellipsoid.devtools.testing import check, uniformRotation
+from superellipsoid.devtools.testing import check, headOnCollision, uniformRotation
 
 SHAPES = {
         'egg': ((0.010, 0.010, 0.010, 0.010, 0.012, 0.018), (2.0, 2.0)),
@@ -185,10 +187,6 @@ def _polyCheck():
 	print("checkPolySuperellipsoid: (c) %d pairs: contacts where the sampled surfaces overlap, and only there" % judged)
 
 	# (d) elastic collisions
-	def extent(body, direction):
-		local = body.state.ori.conjugate() * direction
-		return local.dot(body.shape.supportPoint(local))
-
 	worst = 0.0
 	for case in range(30):
 		rng = random.Random(100 + case)
@@ -197,22 +195,10 @@ def _polyCheck():
 		for _ in range(2):
 			half = [0.004 * rng.uniform(0.5, 2.0) for _ in range(6)]
 			made.append(polySuperellipsoid((0, 0, 0), half, (rng.uniform(2, 10), rng.uniform(2, 10)), orientation=uniformRotation(rng)))
-		a, b = made
-		small = min(a.shape.smallestHalfLength(), b.shape.smallestHalfLength())
-		b.state.pos = Vector3(extent(a, Vector3(1, 0, 0)) + extent(b, Vector3(-1, 0, 0)) + 0.05 * small, 0,
-		                      0) + Vector3(0, rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)) * small
-		ids = O.bodies.append([a, b])
-		O.bodies[ids[0]].state.vel, O.bodies[ids[1]].state.vel = Vector3(1, 0, 0), Vector3(-1, 0, 0)
-		O.dt = criticalTimeStep(impactVelocity=2.0)
-		before, touched = kineticEnergy(ids), False
-		for step in range(200000):
-			O.step()
-			contacts = sum(1 for I in O.interactions if I.isReal)
-			touched = touched or contacts > 0
-			if touched and contacts == 0:
-				break
-		check(touched, "collision %d: the bodies never touched" % case)
-		change = kineticEnergy(ids) / before - 1
+		small = min(body.shape.smallestHalfLength() for body in made)
+		sideways = Vector3(0, rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)) * small
+		_, change = headOnCollision(made[0], made[1], sideways, 0.05 * small)
+		check(change is not None, "collision %d: the bodies never touched" % case)
 		check(abs(change) < 1e-3, "collision %d: kinetic energy changed by %.3g %%" % (case, 100 * change))
 		worst = max(worst, abs(change))
 	print("checkPolySuperellipsoid: (d) 30 elastic collisions of random pairs: energy within %.2g %%" % (100 * worst))
@@ -377,6 +363,43 @@ def _polyCheck():
 	]
 	check(before == after, "a loaded scene's shapes differ:\n%s\n%s" % (before, after))
 	print("checkPolySuperellipsoid: (j) O.save and O.load keep the shapes")
+
+	# (k) pack.cloud places them: inside the box, apart, with their mass
+	from superellipsoid import pack
+	newScene()
+	lower, upper = np.zeros(3), np.array([0.12, 0.12, 0.12])
+	mixture = [(2, SHAPES['egg'][0], SHAPES['egg'][1]), (1, SHAPES['grain'][0], SHAPES['grain'][1]), (1, (0.008, 0.006, 0.005), (3.0, 3.0))]
+	ids = pack.cloud(tuple(lower), tuple(upper), 60, mixture, seed=3)
+	bodies = [O.bodies[i] for i in ids]
+	polyBodies = [b for b in bodies if isinstance(b.shape, PolySuperellipsoid)]
+	check(len(polyBodies) > 30, "only %d of 60 bodies are poly-super-ellipsoids" % len(polyBodies))
+	sixOf = {tuple(half): (half, indices) for _, half, indices in mixture if len(half) == 6}
+
+	def surfaceOf(body):
+		if isinstance(body.shape, PolySuperellipsoid):
+			half = [h for pair in zip(body.shape.halfLengths, body.shape.negativeHalfLengths) for h in pair]
+			return globalSurface(body, half, tuple(body.shape.shapeIndices), 30), (half, tuple(body.shape.shapeIndices))
+		a, b_, c = body.shape.halfLengths
+		six = (a, a, b_, b_, c, c)
+		return globalSurface(body, six, tuple(body.shape.shapeIndices), 30), (six, tuple(body.shape.shapeIndices))
+
+	surfaces = [surfaceOf(b) for b in bodies]
+	for body, (points, _) in zip(bodies, surfaces):
+		check(np.all(points >= lower - 1e-12) and np.all(points <= upper + 1e-12), "body %d reaches out of the box" % body.id)
+		check(abs(body.state.mass / (body.shape.volume() * O.materials[0].density) - 1) < 1e-12, "body %d: mass %r" % (body.id, body.state.mass))
+	close = 0
+	for m in range(len(bodies)):
+		for n in range(m + 1, len(bodies)):
+			a, b = bodies[m], bodies[n]
+			if (a.state.pos - b.state.pos).norm() > a.shape.boundingRadius() + b.shape.boundingRadius():
+				continue
+			close += 1
+			deepest = min(gauge(toPieces(b, surfaces[m][0]), *surfaces[n][1]).min(), gauge(toPieces(a, surfaces[n][0]), *surfaces[m][1]).min())
+			check(deepest > 1, "bodies %d and %d overlap (a sampled surface point at gauge %g in the other)" % (a.id, b.id, deepest))
+	print(
+	        "checkPolySuperellipsoid: (k) pack.cloud placed %d poly-super-ellipsoids among 60 particles: inside the box, %d close pairs apart" %
+	        (len(polyBodies), close)
+	)
 
 
 _polyCheck()

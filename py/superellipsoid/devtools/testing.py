@@ -281,6 +281,30 @@ def uniformRotation(rng):
 	)
 
 
+def headOnCollision(a, b, sideways, gap, dtFactor=1.0, maxSteps=200000):
+	"""Append the bodies `a` and `b` and collide them along x: b starts beyond a where their extents along x leave `gap`
+	[m], shifted by `sideways` (Vector3), each body at 1 m/s towards the other; step at `dtFactor` times the scene's
+	criticalTimeStep for that impact until they have touched and parted. Returns (their ids, kinetic energy after /
+	before - 1), the ratio None when they never touched."""
+	from yade import O
+	from yade.minieigenHP import Vector3
+	from superellipsoid import criticalTimeStep
+	from superellipsoid.measures import kineticEnergy, supportExtent
+	reach = supportExtent(a, (1, 0, 0)) + supportExtent(b, (-1, 0, 0))
+	b.state.pos = a.state.pos + Vector3(reach + gap, 0, 0) + sideways
+	ids = O.bodies.append([a, b])
+	a.state.vel, b.state.vel = Vector3(1, 0, 0), Vector3(-1, 0, 0)
+	O.dt = dtFactor * criticalTimeStep(impactVelocity=2.0)
+	before, touched = kineticEnergy(ids), False
+	for _ in range(maxSteps):
+		O.step()
+		contacts = sum(1 for I in O.interactions if I.isReal)
+		touched = touched or contacts > 0
+		if touched and contacts == 0:
+			break
+	return ids, (kineticEnergy(ids) / before - 1 if touched else None)
+
+
 def meshComponents(cells):
 	"""The connected piece of each cell (a sequence of point indices) of a mesh, by union-find over shared points: the
 	piece's smallest point index, per cell."""
