@@ -18,7 +18,7 @@
 #     (every sample within 2e-4 of the lowest energy before it: the integration noise of the elastic gases) and
 #     O.energy.total() stays within 1e-3 of the initial energy: what is lost is booked as friction and rolling
 #     dissipation.
-# Measured: binary collisions within 0.013 % (0.0007 % at dt/4); gases within 0.06 % (docs/physics.md, what the law conserves). Before this law
+# Measured: binary collisions within 0.013 % (0.0007 % at dt/4); gases within 0.07 % (docs/physics.md, what the law conserves). Before this law
 # the binary collisions were off by up to +23 % / -14 %, the mixed gas by +25 %.
 import math
 
