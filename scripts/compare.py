@@ -44,7 +44,7 @@ import sys
 MODEL_INPUTS = ('model', 'spheres')
 """Inputs that select the particle model within a case."""
 
-BOOKKEEPING_INPUTS = ('out', 'vtkEvery', 'halfLengths')
+BOOKKEEPING_INPUTS = ('out', 'vtkEvery', 'halfLengths', 'polyHalfLengths')
 """Inputs that do not define the physical case."""
 
 TIMING = ('wallTime', 'timePerStep')

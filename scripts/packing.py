@@ -48,6 +48,7 @@ import os
 import numpy as np
 
 from yade import O, utils
+from yade.wrapper import PolySuperellipsoid
 
 from superellipsoid import criticalTimeStep, engines
 from superellipsoid import figures, scenario
@@ -194,7 +195,8 @@ def bedFigure(path, options, ids, width, measured):
 	bed.plot([0, 0, width, width], [1.1 * top, 0, 0, 1.1 * top], color='k', linewidth=1.5)
 	bed.axhline(measured['bedHeight'], color='C3', linestyle='--', linewidth=1, label='bed height')
 	bed.legend(loc='upper right', fontsize=8)
-	bed.set_title('%s, aspect %g, %d particles' % (options.model, options.aspect, len(ids)), fontsize=10)
+	particle = options.shape if options.polyHalfLengths else '%s, aspect %g' % (options.model, options.aspect)
+	bed.set_title('%s, %d particles' % (particle, len(ids)), fontsize=10)
 	heights, fraction = fractionProfile(ids, width, top, 2 * options.sampleSpacing * options.diameter)
 	profile.plot(fraction, heights, color='C0')
 	profile.axhline(measured['bedHeight'], color='C3', linestyle='--', linewidth=1, label='bed height')
@@ -209,7 +211,10 @@ def bedFigure(path, options, ids, width, measured):
 
 
 def particleReach(body):
-	"""Bound [m] of the distance from the particle centre to its surface: half the diagonal of its local bounding box."""
+	"""Bound [m] of the distance from the particle centre to its surface: half the diagonal of its local bounding box (a
+	poly-super-ellipsoid's enclosing radius)."""
+	if isinstance(body.shape, PolySuperellipsoid):
+		return body.shape.boundingRadius()
 	_, half, _ = scenario.particleFrame(body)
 	return float(np.linalg.norm(half))
 

@@ -7,7 +7,7 @@ import sys
 
 from yade import utils
 from yade.minieigenHP import Vector3
-from yade.wrapper import Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Superellipsoid
+from yade.wrapper import Ip2_FrictMat_FrictMat_SuperellipsoidPhys, PolySuperellipsoid, Superellipsoid
 
 
 def positiveFloat(text):
@@ -77,12 +77,26 @@ def _shapeIndex(text):
 	return value
 
 
+POLY_SHAPES = {'egg': (1.0, 1.0, 1.0, 1.0, 1.6, 1.0), 'tablet': (1.0, 1.0, 1.0, 1.0, 0.45, 0.2)}
+"""Poly-super-ellipsoids of ``--shape``, relative half-lengths along +x, -x, +y, -y, +z, -z: an egg of two half-spheroids
+(aspect 1.3, one end blunter) and a tablet with one domed face (aspect 0.33)."""
+
 COMMON_OPTIONS = [
         ('--model', dict(choices=('se', 'ms'), default='se', help="particle model: se (super-ellipsoid) or ms (multi-sphere clump); default %(default)s")),
         ('--spheres', dict(type=positiveInt, default=5, help="member spheres per ms clump; default %(default)s")),
         ('--aspect', dict(type=positiveFloat, default=1.5, help="aspect ratio long/short half-length, > 1 prolate, < 1 oblate; default %(default)s")),
         ('--diameter', dict(type=positiveFloat, default=0.01, help="volume-equivalent diameter [m]; default %(default)s")),
         ('--shape-index', dict(type=_shapeIndex, default=2.0, help="super-ellipsoid shape index s1 = s2 (se only; ms needs 2); default %(default)s")),
+        (
+                '--shape',
+                dict(
+                        choices=('superellipsoid',) + tuple(sorted(POLY_SHAPES)),
+                        default='superellipsoid',
+                        help="particle shape: superellipsoid (of --aspect), or a poly-super-ellipsoid of its own aspect (se only): " +
+                        ', '.join('%s %s' % (name, ratios) for name, ratios in sorted(POLY_SHAPES.items())) +
+                        " (half-lengths along +x, -x, +y, -y, +z, -z, scaled to --diameter); default %(default)s"
+                )
+        ),
         ('--particles', dict(type=positiveInt, default=200, help="number of particles; default %(default)s")),
         ('--seed', dict(type=nonNegativeInt, default=1, help="random seed of the generation; default %(default)s")),
         ('--density', dict(type=positiveFloat, default=2500.0, help="particle density [kg/m^3]; default %(default)s")),
@@ -130,7 +144,8 @@ def parseOptions(description, extra=(), defaults=None, argv=None):
 	:return: an ``argparse.Namespace`` with the attributes named by :func:`optionName` (``model``, ``spheres``,
 	   ``aspect``, ``diameter``, ``shapeIndex``, ``particles``, ``seed``, ``density``, ``young``, ``poisson``,
 	   ``friction``, ``restitution``, ``rollingFriction``, ``twisting``, ``out``, ``vtkEvery`` and the extra ones), plus ``halfLengths`` (a, b, c) [m]
-	   (:func:`halfLengthsFor`). ms needs shapeIndex 2, so ``shapeIndex`` is the particle surface's index for both.
+	   (:func:`halfLengthsFor`) and ``polyHalfLengths`` (:func:`polyHalfLengthsFor`: None, or the six of ``--shape``,
+	   whose ``halfLengths`` are then its enclosing sphere's radius thrice: what placement and sizes take). ms needs shapeIndex 2, so ``shapeIndex`` is the particle surface's index for both.
 
 	Under yade-batch (environment variable ``YADE_BATCH`` = table:line) the values come from the table row instead
 	(without an ``out`` column each job writes into ``DEFAULT_OUT/TABLE-LINE``, TABLE the table's name without its
@@ -148,7 +163,16 @@ def parseOptions(description, extra=(), defaults=None, argv=None):
 		argv = _tableArguments(parser, options)
 	values = parser.parse_args(sys.argv[1:] if argv is None else argv)
 	_checkCombination(parser, values)
-	values.halfLengths = halfLengthsFor(values.aspect, values.diameter, values.shapeIndex)
+	values.polyHalfLengths = polyHalfLengthsFor(values.shape, values.diameter, values.shapeIndex)
+	if values.polyHalfLengths:
+		radius = PolySuperellipsoid(
+		        halfLengths=Vector3(*values.polyHalfLengths[0::2]),
+		        negativeHalfLengths=Vector3(*values.polyHalfLengths[1::2]),
+		        shapeIndices=(values.shapeIndex, values.shapeIndex)
+		).boundingRadius()
+		values.halfLengths = (radius, radius, radius)
+	else:
+		values.halfLengths = halfLengthsFor(values.aspect, values.diameter, values.shapeIndex)
 	return values
 
 
@@ -181,6 +205,8 @@ def _tableArguments(parser, options):
 
 def _checkCombination(parser, values):
 	"""Refuse option combinations (parser.error: message, exit status 2) and an unwritable output folder."""
+	if values.model == 'ms' and values.shape != 'superellipsoid':
+		parser.error("--model ms approximates ellipsoids: --shape %s is a poly-super-ellipsoid (se only)" % values.shape)
 	if values.model == 'ms' and values.shapeIndex != 2:
 		parser.error("--model ms approximates ellipsoids: --shape-index must be 2, got %g" % values.shapeIndex)
 	if values.model == 'ms' and values.aspect == 1 and values.spheres != 1:
@@ -193,6 +219,17 @@ def _checkCombination(parser, values):
 		os.remove(probe)
 	except OSError as error:
 		parser.error("--out %s is not a writable folder: %s" % (values.out, error))
+
+
+def polyHalfLengthsFor(shape, diameter, shapeIndex=2.0):
+	"""The six half-lengths [m] (+x, -x, +y, -y, +z, -z) of the poly-super-ellipsoid ``shape`` of POLY_SHAPES with the
+	volume of a sphere of `diameter` [m], for shape indices s1 = s2 = shapeIndex; None for 'superellipsoid'."""
+	if shape == 'superellipsoid':
+		return None
+	ratios = POLY_SHAPES[shape]
+	unit = PolySuperellipsoid(halfLengths=Vector3(*ratios[0::2]), negativeHalfLengths=Vector3(*ratios[1::2]), shapeIndices=(shapeIndex, shapeIndex))
+	scale = (math.pi * diameter**3 / 6.0 / unit.volume())**(1.0 / 3.0)
+	return tuple(scale * x for x in ratios)
 
 
 def halfLengthsFor(aspect, diameter, shapeIndex=2.0):

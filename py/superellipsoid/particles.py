@@ -8,7 +8,7 @@ from yade import O
 from yade.minieigenHP import Quaternion, Vector3
 from yade.wrapper import FrictMat, Superellipsoid
 
-from .bodies import superellipsoid
+from .bodies import polySuperellipsoid, polySuperellipsoidShape, superellipsoid
 from .multisphere import multisphere
 from .shapeerror import multisphereShapeError
 from .measures import supportValues
@@ -22,6 +22,8 @@ def particleVolume(options, solid=False):
 	   1e-5) instead of the nominal ellipsoid volume; se is the same either way.
 	:return: the exact super-ellipsoid volume (se), the ellipsoid's volume (ms, nominal) or the clump's (ms, solid).
 	"""
+	if options.model == 'se' and getattr(options, 'polyHalfLengths', None):
+		return polySuperellipsoidShape(options.polyHalfLengths, (options.shapeIndex, options.shapeIndex)).volume()
 	if options.model == 'se':
 		return Superellipsoid(halfLengths=Vector3(*options.halfLengths), shapeIndices=(options.shapeIndex, options.shapeIndex)).volume()
 	nominal = 4.0 / 3.0 * math.pi * np.prod(options.halfLengths)
@@ -46,6 +48,8 @@ def addParticle(model, center, orientation, options, material):
 	:param options: the result of :func:`parseOptions` (halfLengths, shapeIndex, spheres).
 	:param material: material id, label or instance (see ``yade.utils.sphere``).
 	"""
+	if model == 'se' and getattr(options, 'polyHalfLengths', None):
+		return O.bodies.append(polySuperellipsoid(center, options.polyHalfLengths, (options.shapeIndex, options.shapeIndex), orientation, material))
 	if model == 'se':
 		return O.bodies.append(superellipsoid(center, options.halfLengths, (options.shapeIndex, options.shapeIndex), orientation, material))
 	if model == 'ms':

@@ -17,7 +17,7 @@ import os
 import sys
 import tempfile
 
-from superellipsoid.devtools.testing import check, runLogged, runScenarioJobs, scenarioScript, slowCheck
+from superellipsoid.devtools.testing import check, checkEnergyBalance, checkRefused, loadStrictJson, runLogged, runScenarioJobs, scenarioScript, slowCheck
 
 # The scripts (paths in scripts/) that other checks run.
 RUN_ELSEWHERE = {'packing.py', 'drum.py', 'hopper.py', 'jamming.py', 'render.py', 'bench/bench_mpi.py', 'bench/bench_render.py'}
@@ -87,9 +87,18 @@ def _scriptsCheck():
 	runScenarioJobs(
 	        scenarioScript('packing.py'), {
 	                'se': (packing + ['--out', 'se'], {}),
-	                'ms3': (packing + ['--model', 'ms', '--spheres', '3', '--out', 'ms3'], {})
+	                'ms3': (packing + ['--model', 'ms', '--spheres', '3', '--out', 'ms3'], {}),
+	                'egg': (packing + ['--shape', 'egg', '--out', 'egg'], {})
 	        }, folder
 	)
+	egg = loadStrictJson(os.path.join(folder, 'egg', 'result.json'))
+	check(egg['inputs']['shape'] == 'egg' and len(egg['inputs']['polyHalfLengths']) == 6, "packing.py --shape egg: inputs %r" % egg['inputs'])
+	checkEnergyBalance('packing.py --shape egg', egg['measured'])
+	checkRefused(scenarioScript('packing.py'), {'msEgg': (['--model', 'ms', '--shape', 'egg'], 'poly-super-ellipsoid')}, folder)
+	eggHopper = ['--shape', 'egg', '--particles', '60', '--hopper-width', '0.08', '--orifice', '0.04', '--max-time', '0.6', '--out', 'eggHopper']
+	hopper = runScenarioJobs(scenarioScript('hopper.py'), {'eggHopper': (eggHopper, {})}, folder)['eggHopper']['measured']
+	check(abs(hopper['massBalance']) < 1e-12 and hopper['dischargedMass'] > 0, "hopper.py --shape egg: %r" % hopper)
+	print("checkScriptsRun: packing.py and hopper.py ran with --shape egg (poly-super-ellipsoids; the packing's energy balanced)")
 	_run([sys.executable, scenarioScript('compare.py'), 'se', 'ms3', '--out', 'compare'], folder, 'compare')
 	for output in ('comparison.md', 'comparison.csv'):
 		path = os.path.join(folder, 'compare', output)
