@@ -77,9 +77,10 @@ def _shapeIndex(text):
 	return value
 
 
-POLY_SHAPES = {'egg': (1.0, 1.0, 1.0, 1.0, 1.6, 1.0), 'tablet': (1.0, 1.0, 1.0, 1.0, 0.45, 0.2)}
+POLY_SHAPES = {'egg': (1.0, 1.0, 1.0, 1.0, 1.6, 1.0), 'polyspheroid': (1.0, 1.0, 1.0, 1.0, 1.3, 1.3), 'tablet': (1.0, 1.0, 1.0, 1.0, 0.45, 0.2)}
 """Poly-super-ellipsoids of ``--shape``, relative half-lengths along +x, -x, +y, -y, +z, -z: an egg of two half-spheroids
-(aspect 1.3, one end blunter) and a tablet with one domed face (aspect 0.33)."""
+(aspect 1.3, one end blunter), the spheroid of the egg's aspect as a poly-super-ellipsoid of equal sides (the egg's
+symmetric control, placed as the egg is) and a tablet with one domed face (aspect 0.33)."""
 
 COMMON_OPTIONS = [
         ('--model', dict(choices=('se', 'ms'), default='se', help="particle model: se (super-ellipsoid) or ms (multi-sphere clump); default %(default)s")),
