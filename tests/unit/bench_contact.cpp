@@ -3,6 +3,7 @@
 // the same for pairs of poly-super-ellipsoids (six half-lengths each), whose cost is to stay close to the ordinary one.
 #include "ContactHertzRadii.hpp"
 #include "ContactRejection.hpp"
+#include "ContactTestSupport.hpp"
 #include "PairContact.hpp"
 
 #include <algorithm>
@@ -12,6 +13,9 @@
 #include <vector>
 
 using namespace sqmath;
+using contacttest::randomRotation;
+using contacttest::randomUnit;
+using contacttest::uniform;
 
 namespace {
 
@@ -21,19 +25,6 @@ struct Pair {
 	PairWarmStart warm; // solution at (p1, p2)
 };
 
-Vec3 randomUnit(std::mt19937& rng)
-{
-	std::normal_distribution<double> normal;
-	return Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-}
-
-Quat randomRotation(std::mt19937& rng)
-{
-	std::normal_distribution<double> normal;
-	return Quat(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
-}
-
-double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 double reach(const ShapeParams& s, const Quat& q, const Vec3& u) { return u.dot(q * supportPoint(s, q.conjugate() * u)); }
 

@@ -3,6 +3,7 @@
 #include "BoundaryContact.hpp"
 #include "ContactHertzRadii.hpp"
 #include "ContactRejection.hpp"
+#include "ContactTestSupport.hpp"
 #include "DeepestPointReference.hpp"
 #include "PairContact.hpp"
 #include "SurfaceMesh.hpp"
@@ -18,22 +19,11 @@
 #include <vector>
 
 using namespace sqmath;
+using contacttest::randomRotation;
+using contacttest::randomUnit;
+using contacttest::uniform;
 
 namespace {
-
-double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
-
-Vec3 randomUnit(std::mt19937& rng)
-{
-	std::normal_distribution<double> normal;
-	return Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-}
-
-Quat randomRotation(std::mt19937& rng)
-{
-	std::normal_distribution<double> normal;
-	return Quat(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
-}
 
 // ------------------------------------------------------------------ mirror-symmetric shapes: results unchanged
 
