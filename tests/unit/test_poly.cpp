@@ -432,8 +432,10 @@ TEST(PolyMass, ProductsOfInertiaVanishWithOneAsymmetricAxisNotWithTwo)
 	EXPECT_GT(std::min({ J(0, 1), J(0, 2), J(1, 2) }), 1e-4 * J.trace());
 }
 
-TEST(PolyMass, PrincipalAxesDiagonaliseTheTensor)
+TEST(PolyMass, PrincipalAxesDiagonaliseTheTensorWithTheSmallestTurn)
 {
+	// The axes diagonalise the tensor, and of the 24 rotations made of them (each order, each way) the one returned
+	// turns least from the body's frame (the largest trace).
 	std::mt19937 rng(4);
 	for (int k = 0; k < 50; ++k) {
 		const ShapeParams      p = randomPoly(rng);
@@ -444,19 +446,6 @@ TEST(PolyMass, PrincipalAxesDiagonaliseTheTensor)
 		EXPECT_LT((m.axes * m.moments.asDiagonal() * m.axes.transpose() - I).norm(), 1e-12 * I.norm());
 		EXPECT_EQ(principalInertia(p, 2500), m.moments);
 		EXPECT_GT(m.moments.minCoeff(), 0);
-	}
-}
-
-TEST(PolyMass, PrincipalAxesAreTheNearestToTheBodyAxes)
-{
-	// Of the 24 rotations made of the principal axes (each order, each way), the one returned turns least from the
-	// body's frame (largest trace), and it diagonalises the tensor.
-	std::mt19937 rng(6);
-	for (int k = 0; k < 50; ++k) {
-		const ShapeParams      p = randomPoly(rng);
-		const Mat3             I = inertiaTensor(p, 1);
-		const PrincipalInertia m = principalInertiaAxes(p, 1);
-		if (I.isDiagonal(0)) continue;
 		int order[3] = { 0, 1, 2 };
 		do {
 			for (int signs = 0; signs < 8; ++signs) {
@@ -466,7 +455,6 @@ TEST(PolyMass, PrincipalAxesAreTheNearestToTheBodyAxes)
 				if (other.determinant() > 0) EXPECT_LE(other.trace(), m.axes.trace() + 1e-12) << k;
 			}
 		} while (std::next_permutation(order, order + 3));
-		EXPECT_LT((m.axes * m.moments.asDiagonal() * m.axes.transpose() - I).norm(), 1e-12 * I.norm());
 	}
 }
 
