@@ -6,6 +6,8 @@
 #    the serial run puts it, within 1e-9 m (measured: 0, the same arithmetic in the same order);
 #  * realloc: the same with mpy.REALLOCATE_FREQUENCY = 2 (bodies move between subdomains): no particle and no mass
 #    lost (masses equal to the serial run's to 1e-12 relative), positions within 1e-9 m of the serial run;
+#  * poly: the realloc scene with poly-super-ellipsoid grains (six half-lengths, a principal frame rotated from the
+#    shape's) in place of the super-ellipsoids, sent between subdomains as they move: positions within 1e-9 m, no mass lost;
 #  * clumps: 5-sphere clumps run to the end and keep every clump and its mass, and end within 1e-5 m (0.2 % of the
 #    smallest half-length) of the serial run: measured 7.4e-8 m. They are not bit-equal because mpy sends another
 #    subdomain's clump members without their clump, and a contact with such a mirror is damped with the member's mass
@@ -106,7 +108,7 @@ def main():
 	except ImportError:
 		fail("mpi4py is missing (Debian package python3-mpi4py; ./setup.sh installs it)")
 	folder = tempfile.mkdtemp(prefix='checkMpiDomains')
-	for case, tolerance in (('facets', TOLERANCE), ('realloc', TOLERANCE), ('clumps', CLUMP_TOLERANCE)):
+	for case, tolerance in (('facets', TOLERANCE), ('realloc', TOLERANCE), ('poly', TOLERANCE), ('clumps', CLUMP_TOLERANCE)):
 		compare(case, positions(folder, case, 'serial'), positions(folder, case, 'mpi'), tolerance)
 	print("checkMpiDomains: yade.mpy runs match the serial runs")
 	benchmarkRuns(folder)

@@ -10,11 +10,12 @@ import sys
 from yade import O, geom, utils
 from yade.minieigenHP import Quaternion, Vector3
 
-from superellipsoid import criticalTimeStep, engines, multisphere, prepareForMpy, superellipsoid
+from superellipsoid import criticalTimeStep, engines, multisphere, polySuperellipsoid, prepareForMpy, superellipsoid
 
 mode, case, out = sys.argv[1:4]
 STEPS = 600
 HALF = (0.01, 0.006, 0.006)
+GRAIN = (0.011, 0.008, 0.007, 0.005, 0.006, 0.005)  # a poly-super-ellipsoid with products of inertia (a rotated frame)
 generator = random.Random(3)
 
 O.bodies.append(utils.wall((0, 0, 0), axis=2, sense=1))
@@ -29,6 +30,8 @@ for i in range(8):
 			particles.append(multisphere(centre, HALF, 5, orientation))
 		elif (i + k) % 4 == 3:
 			particles.append(O.bodies.append(utils.sphere(centre, 0.006)))
+		elif case == 'poly':
+			particles.append(O.bodies.append(polySuperellipsoid(centre, GRAIN, (3, 2.5), orientation=orientation)))
 		else:
 			particles.append(O.bodies.append(superellipsoid(centre, HALF, orientation=orientation)))
 		O.bodies[particles[-1]].state.vel = Vector3(generator.uniform(-0.3, 0.3), 0, -0.4)
@@ -45,7 +48,7 @@ else:
 		for member in (O.bodies[i].shape.members if O.bodies[i].isClump else []):
 			O.bodies[member].subdomain = side
 	prepareForMpy()
-	if case == 'realloc':
+	if case in ('realloc', 'poly'):
 		mp.REALLOCATE_FREQUENCY = 2
 	mp.mpirun(STEPS, withMerge=True)
 
