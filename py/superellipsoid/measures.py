@@ -94,10 +94,16 @@ def supportExtent(body, direction):
 	return float(supportValues(rotation[None], half, indices, np.asarray(direction, dtype=float)[None])[0])
 
 
+def shapeReach(shape, orientation, directions):
+	"""Extents [m] from its centre of a super-ellipsoid shape (a poly-super-ellipsoid's too) placed at the Quaternion
+	`orientation` (body to global), along the unit global `directions` (M, 3), from the shape's support point."""
+	local = [orientation.conjugate() * Vector3(*d) for d in directions]
+	return np.array([d.dot(shape.supportPoint(d)) for d in local])
+
+
 def _polyReach(body, directions):
 	"""Extents [m] of a poly-super-ellipsoid body from its centre along the unit global `directions` (M, 3)."""
-	ori = body.state.ori
-	return np.array([float(np.dot(d, np.array(ori * body.shape.supportPoint(ori.conjugate() * Vector3(*d))))) for d in directions])
+	return shapeReach(body.shape, body.state.ori, directions)
 
 
 def insideParticle(body, points, solid=False):

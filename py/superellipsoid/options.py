@@ -7,7 +7,9 @@ import sys
 
 from yade import utils
 from yade.minieigenHP import Vector3
-from yade.wrapper import Ip2_FrictMat_FrictMat_SuperellipsoidPhys, PolySuperellipsoid, Superellipsoid
+from yade.wrapper import Ip2_FrictMat_FrictMat_SuperellipsoidPhys, Superellipsoid
+
+from .bodies import polySuperellipsoidShape
 
 
 def positiveFloat(text):
@@ -166,11 +168,7 @@ def parseOptions(description, extra=(), defaults=None, argv=None):
 	_checkCombination(parser, values)
 	values.polyHalfLengths = polyHalfLengthsFor(values.shape, values.diameter, values.shapeIndex)
 	if values.polyHalfLengths:
-		radius = PolySuperellipsoid(
-		        halfLengths=Vector3(*values.polyHalfLengths[0::2]),
-		        negativeHalfLengths=Vector3(*values.polyHalfLengths[1::2]),
-		        shapeIndices=(values.shapeIndex, values.shapeIndex)
-		).boundingRadius()
+		radius = polySuperellipsoidShape(values.polyHalfLengths, (values.shapeIndex, values.shapeIndex)).boundingRadius()
 		values.halfLengths = (radius, radius, radius)
 	else:
 		values.halfLengths = halfLengthsFor(values.aspect, values.diameter, values.shapeIndex)
@@ -228,7 +226,7 @@ def polyHalfLengthsFor(shape, diameter, shapeIndex=2.0):
 	if shape == 'superellipsoid':
 		return None
 	ratios = POLY_SHAPES[shape]
-	unit = PolySuperellipsoid(halfLengths=Vector3(*ratios[0::2]), negativeHalfLengths=Vector3(*ratios[1::2]), shapeIndices=(shapeIndex, shapeIndex))
+	unit = polySuperellipsoidShape(ratios, (shapeIndex, shapeIndex))
 	scale = (math.pi * diameter**3 / 6.0 / unit.volume())**(1.0 / 3.0)
 	return tuple(scale * x for x in ratios)
 

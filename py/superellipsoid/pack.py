@@ -54,6 +54,7 @@ from yade.minieigenHP import Quaternion, Vector3
 from yade.wrapper import PyRunner, Sphere, Superellipsoid
 
 from .bodies import _body, _material, _vector, polySuperellipsoidShape, superellipsoid, superellipsoidShape
+from .measures import shapeReach
 from .multisphere import multisphere, multisphereMembers
 
 MODELS = ('se', 'ms')
@@ -178,13 +179,9 @@ class _Shape:
 	def _polyExtents(self, q):
 		"""The larger of a poly-super-ellipsoid's extents towards +axis and -axis for each orientation (rows w, x, y, z):
 		the box of that half-size about the centre holds it."""
-		extents = np.empty((len(q), 3))
-		for n, (w, x, y, z) in enumerate(q):
-			orientation = Quaternion(w, x, y, z)
-			for k in range(3):
-				local = [orientation.conjugate() * (sign * Vector3.Unit(k)) for sign in (1, -1)]
-				extents[n, k] = max(d.dot(self.shape.supportPoint(d)) for d in local)
-		return extents
+		axes = np.vstack([np.eye(3), -np.eye(3)])
+		reach = np.array([shapeReach(self.shape, Quaternion(w, x, y, z), axes) for w, x, y, z in q])
+		return np.maximum(reach[:, :3], reach[:, 3:])
 
 
 def _randomQuaternions(rng, count):
