@@ -1,17 +1,19 @@
 // Micro-benchmark of the boundary contacts: ns per call of superellipsoidTriangle (face and edge contacts) and
-// superellipsoidBox (face and edge contacts), s = 2, 4, 8, for ordinary super-ellipsoids and then poly-super-ellipsoids
-// (six half-lengths), whose cost is to stay close to the ordinary one. Best of several passes: robust to a busy machine.
+// superellipsoidBox (face and edge contacts), s = 2, 4, 8, for ordinary super-ellipsoids and for poly-super-ellipsoids
+// (six half-lengths), whose cost is to stay close to the ordinary one: the two are timed in alternated rounds
+// (benchsupport::pairedCost), which prints their ratio.
+#include "BenchSupport.hpp"
 #include "BoundaryContact.hpp"
-#include "SuperellipsoidGeometry.hpp"
+#include "ContactTestSupport.hpp"
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <random>
 #include <vector>
 
 using namespace sqmath;
+using contacttest::randomRotation;
+using contacttest::uniform;
 
 namespace {
 
@@ -19,14 +21,6 @@ struct Placed {
 	ShapeParams shape;
 	Pose        pose;
 };
-
-double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
-
-Quat randomRotation(std::mt19937& rng)
-{
-	std::normal_distribution<double> normal;
-	return Quat(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
-}
 
 Vec3 randomHalfLengths(std::mt19937& rng) { return Vec3(uniform(rng, 0.3, 1), uniform(rng, 0.3, 1), uniform(rng, 0.3, 1)); }
 
@@ -85,19 +79,6 @@ std::vector<Placed> placements(
 	return out;
 }
 
-double nsPerCall(const std::vector<Placed>& cases, const std::function<ContactPoint(const Placed&)>& contact)
-{
-	double best = 1e300, sink = 0;
-	for (int r = 0; r < 20; ++r) {
-		const auto start = std::chrono::steady_clock::now();
-		for (const Placed& k : cases)
-			sink += contact(k).depth;
-		best = std::min(best, std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count());
-	}
-	if (sink == 12345.678) std::printf(" "); // keeps the calls from being optimised away
-	return best / cases.size();
-}
-
 } // namespace
 
 int main()
@@ -105,19 +86,23 @@ int main()
 	const auto onTriangle = [](const Placed& k) { return superellipsoidTriangle(k.shape, k.pose, triangle[0], triangle[1], triangle[2]); };
 	const auto onBox      = [](const Placed& k) { return superellipsoidBox(k.shape, k.pose, Vec3::Zero(), boxOrientation, boxHalf); };
 	const int  n          = 2000;
-	for (const bool poly : { false, true })
-		for (const double index : { 2.0, 4.0, 8.0 }) {
-			std::printf("%ss = %g (%d overlapping placements each)\n", poly ? "poly " : "", index, n);
-			for (const bool face : { true, false }) {
-				const auto tri = placements(index, poly, n, face, onTriangle, onTriangleFace, 1.5);
-				const auto box = placements(index, poly, n, face, onBox, onBoxFace, 2.2);
-				std::printf(
-				        "  triangle %-4s %6.0f ns/call   box %-4s %6.0f ns/call\n",
-				        face ? "face" : "edge",
-				        nsPerCall(tri, onTriangle),
-				        face ? "face" : "edge",
-				        nsPerCall(box, onBox));
-			}
+	for (const double index : { 2.0, 4.0, 8.0 }) {
+		std::printf("s = %g (%d overlapping placements of each kind)\n", index, n);
+		for (const bool face : { true, false }) {
+			const auto depth = [](const auto& contact) { return [&contact](const Placed& k) { return contact(k).depth; }; };
+			benchsupport::printPairedCost(
+			        face ? "triangle face" : "triangle edge",
+			        benchsupport::pairedCost(
+			                placements(index, false, n, face, onTriangle, onTriangleFace, 1.5),
+			                placements(index, true, n, face, onTriangle, onTriangleFace, 1.5),
+			                depth(onTriangle)));
+			benchsupport::printPairedCost(
+			        face ? "box face" : "box edge",
+			        benchsupport::pairedCost(
+			                placements(index, false, n, face, onBox, onBoxFace, 2.2),
+			                placements(index, true, n, face, onBox, onBoxFace, 2.2),
+			                depth(onBox)));
 		}
+	}
 	return 0;
 }

@@ -1,13 +1,14 @@
 // Micro-benchmark of the pair contact solver: ns per call and Newton iterations, for new contacts (centre-line start)
-// and warm-started ones (the previous step's solution, after a relative move of ~1e-4 of the size), s = 2, 4, 8; then
-// the same for pairs of poly-super-ellipsoids (six half-lengths each), whose cost is to stay close to the ordinary one.
+// and warm-started ones (the previous step's solution, after a relative move of ~1e-4 of the size), s = 2, 4, 8, for
+// ordinary super-ellipsoids and for poly-super-ellipsoids (six half-lengths each), whose cost is to stay close to the
+// ordinary one: the two are timed in alternated rounds (benchsupport::pairedCost), which prints their ratio.
+#include "BenchSupport.hpp"
 #include "ContactHertzRadii.hpp"
 #include "ContactRejection.hpp"
 #include "ContactTestSupport.hpp"
 #include "PairContact.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -59,76 +60,71 @@ std::vector<Pair> makePairs(double index, int n, bool poly)
 	return pairs;
 }
 
-struct Stats {
-	double nsPerCall { 0 }, meanIterations { 0 };
-	int    maxIterations { 0 }, notConverged { 0 };
+// Newton iterations of both sub-problems per pair, and the pairs that did not converge.
+struct Iterations {
+	double mean { 0 };
+	int    max { 0 }, notConverged { 0 };
 };
 
-// Best time of `repeats` passes over all pairs (robust to a busy machine); iterations from the first pass.
-template <class Solve> Stats measure(const std::vector<Pair>& pairs, int repeats, Solve solve)
+template <class Solve> Iterations iterations(const std::vector<Pair>& pairs, Solve solve)
 {
-	Stats  st;
-	long   iterations = 0;
-	double sink = 0, bestNs = 1e300;
-	for (int r = 0; r < repeats; ++r) {
-		const auto start = std::chrono::steady_clock::now();
-		for (const Pair& k : pairs) {
-			const ContactPoint c = solve(k);
-			sink += c.depth;
-			if (r > 0) continue;
-			iterations += c.iterations;
-			st.maxIterations = std::max(st.maxIterations, c.iterations);
-			st.notConverged += !c.converged;
-		}
-		bestNs = std::min(bestNs, std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count());
+	Iterations it;
+	long       total = 0;
+	for (const Pair& k : pairs) {
+		const ContactPoint c = solve(k);
+		total += c.iterations;
+		it.max = std::max(it.max, c.iterations);
+		it.notConverged += !c.converged;
 	}
-	st.nsPerCall      = bestNs / pairs.size();
-	st.meanIterations = double(iterations) / pairs.size();
-	if (sink == 12345.678) std::printf(" "); // keeps the calls from being optimised away
-	return st;
+	it.mean = double(total) / pairs.size();
+	return it;
 }
 
-void report(const char* what, const Stats& s)
+// Times a solve on the ordinary and the poly pairs alternately, and counts the iterations of each.
+template <class Solve> void report(const char* what, const std::vector<Pair>& ordinary, const std::vector<Pair>& poly, Solve solve)
 {
-	std::printf(
-	        "  %-6s %8.0f ns/call   iterations per pair (both sub-problems): mean %.2f max %d   not converged %d\n",
-	        what,
-	        s.nsPerCall,
-	        s.meanIterations,
-	        s.maxIterations,
-	        s.notConverged);
+	benchsupport::printPairedCost(what, benchsupport::pairedCost(ordinary, poly, [&](const Pair& k) { return solve(k).depth; }));
+	const Iterations o = iterations(ordinary, solve), p = iterations(poly, solve);
+	if (o.max > 0)
+		std::printf(
+		        "  %-14s iterations per pair (both sub-problems): ordinary mean %.2f max %d, poly mean %.2f max %d; not converged %d, %d\n",
+		        "",
+		        o.mean,
+		        o.max,
+		        p.mean,
+		        p.max,
+		        o.notConverged,
+		        p.notConverged);
 }
 
 } // namespace
 
 int main()
 {
-	const int n = 2000, repeats = 20;
-	for (const bool poly : { false, true })
-		for (const double index : { 2.0, 4.0, 8.0 }) {
-			const std::vector<Pair> pairs = makePairs(index, n, poly);
-			std::printf("%ss = %g (%d overlapping random pairs)\n", poly ? "poly " : "", index, n);
-			report("new", measure(pairs, repeats, [](const Pair& k) {
-				       PairWarmStart fresh;
-				       return superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, fresh);
-			       }));
-			report("warm", measure(pairs, repeats, [](const Pair& k) {
-				       PairWarmStart warm = k.warm;
-				       return superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, warm);
-			       }));
-			report("radii", measure(pairs, repeats, [](const Pair& k) {
-				       PairWarmStart    warm = k.warm;
-				       ContactPoint     c    = superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, warm);
-				       const HertzRadii r
-				               = contactHertzRadii(surfaceAt(k.s1, k.p1, c.point1), surfaceAt(k.s2, k.moved2, c.point2), c.normal, c.depth, 0);
-				       c.depth += r.forceRadius;
-				       return c;
-			       }));
-			report("check", measure(pairs, repeats, [](const Pair& k) {
-				       ContactPoint c;
-				       c.depth = mayOverlap(k.s1, k.p1, k.s2, k.moved2);
-				       return c;
-			       }));
-		}
+	const int n = 2000;
+	for (const double index : { 2.0, 4.0, 8.0 }) {
+		const std::vector<Pair> ordinary = makePairs(index, n, false), poly = makePairs(index, n, true);
+		std::printf("s = %g (%d overlapping random pairs of each kind)\n", index, n);
+		report("new", ordinary, poly, [](const Pair& k) {
+			PairWarmStart fresh;
+			return superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, fresh);
+		});
+		report("warm", ordinary, poly, [](const Pair& k) {
+			PairWarmStart warm = k.warm;
+			return superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, warm);
+		});
+		report("warm + radii", ordinary, poly, [](const Pair& k) {
+			PairWarmStart    warm = k.warm;
+			ContactPoint     c    = superellipsoidPair(k.s1, k.p1, k.s2, k.moved2, warm);
+			const HertzRadii r    = contactHertzRadii(surfaceAt(k.s1, k.p1, c.point1), surfaceAt(k.s2, k.moved2, c.point2), c.normal, c.depth, 0);
+			c.depth += r.forceRadius;
+			return c;
+		});
+		report("check", ordinary, poly, [](const Pair& k) {
+			ContactPoint c;
+			c.depth = mayOverlap(k.s1, k.p1, k.s2, k.moved2);
+			return c;
+		});
+	}
 	return 0;
 }

@@ -178,7 +178,9 @@ template <class Build> std::vector<std::pair<std::string, std::uint64_t>> finger
 }
 
 // The hashes of the results of the code before poly-super-ellipsoids were added (Debian 12, x86-64, the build's flags:
-// a different libm may change them, and then the comparison is to be recorded anew from that code).
+// a different libm may change them, and then the comparison is to be recorded anew from that code). Triangle and box
+// recorded anew when an ellipsoid's edge minimiser became exact (closed form for Newton's: the deepest points' gauges
+// agree to 2e-15 over 20 000 random placements, the depths to 2e-9 of the size).
 const std::vector<std::pair<std::string, std::uint64_t>> recordedFingerprints { { "gauge", 0x230d1eb0bc2e6ac0ull },
 	                                                                        { "insideOutside", 0xb65b92caeb7f6e2aull },
 	                                                                        { "insideOutsideGradient", 0x465f38f07dd44ab9ull },
@@ -199,8 +201,8 @@ const std::vector<std::pair<std::string, std::uint64_t>> recordedFingerprints { 
 	                                                                        { "overlapDepth", 0x443eacd75d2c5a50ull },
 	                                                                        { "mayOverlap", 0xdebdfe823ef356e5ull },
 	                                                                        { "plane", 0x9e6fd0bc3917ec87ull },
-	                                                                        { "triangle", 0xf95e3a0c7ca1d5dfull },
-	                                                                        { "box", 0x5b5ee0f2d41e1285ull },
+	                                                                        { "triangle", 0x330a2c83f0478422ull },
+	                                                                        { "box", 0x867d2162f09d76dcull },
 	                                                                        { "hertzRadii", 0x5f0a7fd3f1e75995ull } };
 
 } // namespace
@@ -821,6 +823,47 @@ TEST(PolyBoundary, TriangleContactHoldsTheTrianglesDeepestPoint)
 		if (c.overlapping) EXPECT_NEAR(psiAt(s, p, c.point2), 0, 1e-10) << k;
 	}
 	EXPECT_GT(touching, 50);
+}
+
+namespace {
+
+// Smallest gauge of a placed particle along the segment a b, by golden-section search (the gauge is convex along it).
+double smallestGaugeAlong(const ShapeParams& s, const Pose& p, const Vec3& a, const Vec3& b)
+{
+	const auto   at = [&](double t) { return gauge(s, p.orientation.conjugate() * (a + t * (b - a) - p.position)); };
+	const double r  = 0.5 * (std::sqrt(5.0) - 1);
+	double       lo = 0, hi = 1;
+	for (int i = 0; i < 80; ++i) {
+		const double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
+		(at(x1) < at(x2) ? hi : lo) = at(x1) < at(x2) ? x2 : x1;
+	}
+	return std::min({ at(0), at(1), at(0.5 * (lo + hi)) });
+}
+
+} // namespace
+
+TEST(PolyBoundary, EllipsoidTriangleContactsHoldTheEdgesDeepestPoint)
+{
+	// Ellipsoids and poly-ellipsoids, whose edge minimiser is a closed form over the stretches between the octants'
+	// planes: the triangle's deepest point (point1) is at least as deep as a golden-section search finds on any edge.
+	std::mt19937 rng(28);
+	int          edges = 0;
+	for (int k = 0; k < 400; ++k) {
+		const Vec3        up(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 0.2, 1));
+		const ShapeParams s = k % 2 ? polySuperellipsoid(up, Vec3(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 0.2, 1)), 2, 2)
+		                            : contacttest::shape(up[0], up[1], up[2], 2, 2);
+		Pose p;
+		p.orientation          = randomRotation(rng);
+		p.position             = Vec3(uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5), uniform(rng, -0.6, 0.6));
+		const Vec3 v[3]        = { Vec3(-1.2, -0.8, 0), Vec3(1.3, -0.7, 0), Vec3(0.1, 1.4, 0) };
+		const ContactPoint c   = superellipsoidTriangle(s, p, v[0], v[1], v[2]);
+		const double       ref = std::min({ smallestGaugeAlong(s, p, v[0], v[1]), smallestGaugeAlong(s, p, v[1], v[2]), smallestGaugeAlong(s, p, v[2], v[0]) });
+		if (!(c.depth > noContactDepth)) continue;
+		const double G = gauge(s, p.orientation.conjugate() * (c.point1 - p.position));
+		EXPECT_LE(G, ref + 1e-12) << k;
+		edges += G > ref - 1e-9; // the deepest point on an edge (a face's is deeper)
+	}
+	EXPECT_GT(edges, 100);
 }
 
 TEST(PolyBoundary, TriangleClearanceIsTheGapToTheSurfaceSamples)

@@ -20,10 +20,39 @@ namespace {
 		return Vec3(1 - b1 - b2, b1, b2);
 	}
 
+	// segmentMinimiser for ellipsoids and their poly pieces (pieces meeting at the local origin), exact: psi is quadratic
+	// on each stretch of the segment between the coordinate planes it crosses, so its slope is continuous, piecewise
+	// linear and increasing, and its zero is found stretch by stretch. Newton would take one step more per plane crossed
+	// (the Hessian jumps there) and two evaluations at the ends.
+	Vec3 ellipsoidSegmentMinimiser(const ShapeParams& s, const Vec3& a, const Vec3& b)
+	{
+		const Vec3 e = b - a;
+		double     ends[5] { 0 }; // 0, the crossings in order, 1
+		int        n = 1;
+		for (int i = 0; i < 3; ++i) {
+			const double crossing = -a[i] / e[i];
+			if (!(crossing > 0 && crossing < 1)) continue;
+			int j = n++;
+			for (; ends[j - 1] > crossing; --j) // insertion
+				ends[j] = ends[j - 1];
+			ends[j] = crossing;
+		}
+		ends[n++] = 1;
+		for (int k = 0; k + 1 < n; ++k) {
+			const Vec3   weights = octantHalfLengths(s, a + 0.5 * (ends[k] + ends[k + 1]) * e).cwiseAbs2().cwiseInverse();
+			const double at0 = e.dot(weights.cwiseProduct(a)), rate = e.dot(weights.cwiseProduct(e)); // slope / 2 = at0 + t rate
+			const double from = at0 + ends[k] * rate, to = at0 + ends[k + 1] * rate;
+			if (from >= 0) return k == 0 ? a : Vec3(a + ends[k] * e);
+			if (to > 0) return a - at0 / rate * e;
+		}
+		return b;
+	}
+
 	// Minimiser of psi over the segment from a to b (local frame). psi is convex, so its slope along the segment is
 	// monotone: Newton on the slope, safeguarded by bisection of the bracket [0, 1].
 	Vec3 segmentMinimiser(const ShapeParams& s, const Vec3& a, const Vec3& b, double guess, double tolLength)
 	{
+		if (s.s1 == 2 && s.s2 == 2) return ellipsoidSegmentMinimiser(s, a, b);
 		const Vec3 e     = b - a;
 		const auto slope = [&](double t) { return scaledPotential(s, a + t * e).gradient.dot(e); };
 		if (slope(0) >= 0) return a;

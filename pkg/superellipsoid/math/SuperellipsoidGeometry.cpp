@@ -205,6 +205,13 @@ namespace {
 
 	bool isEllipsoid(const ShapeParams& p) { return p.s1 == 2 && p.s2 == 2; }
 
+	// An ellipsoid's scaled potential from its inverse half-lengths: psi = |u|^2 - 1 exactly.
+	[[gnu::always_inline]] inline Potential ellipsoidPotential(const Vec3& invHalf, const Vec3& x)
+	{
+		const Vec3 u = x.cwiseProduct(invHalf);
+		return { u.squaredNorm() - 1, 2 * u.cwiseProduct(invHalf), Mat3((2 * invHalf.cwiseAbs2()).asDiagonal()) };
+	}
+
 	double signedPow(double base, double exponent) { return std::copysign(std::pow(std::abs(base), exponent), base); }
 
 	double beta(double x, double y) { return std::exp(std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y)); }
@@ -214,8 +221,36 @@ namespace {
 	// A function of a point or direction evaluates a poly-super-ellipsoid's piece that holds it: on its closed octant
 	// about the octant origin the shape is the ordinary super-ellipsoid with that octant's half-lengths.
 
+	// Per component, `negative`'s where v < 0, else `positive`'s. By a bit mask rather than a branch (the signs of the
+	// points of a contact search are unpredictable) or an index into a two-element array (which stalls on the store
+	// just made).
+	[[gnu::always_inline]] inline Vec3 selectBySign(const Vec3& v, const Vec3& positive, const Vec3& negative)
+	{
+		Vec3 r;
+		for (int i = 0; i < 3; ++i) {
+			std::uint64_t positiveBits, negativeBits;
+			std::memcpy(&positiveBits, &positive[i], sizeof positiveBits);
+			std::memcpy(&negativeBits, &negative[i], sizeof negativeBits);
+			const std::uint64_t takeNegative = -std::uint64_t(v[i] < 0);
+			const std::uint64_t bits         = (negativeBits & takeNegative) | (positiveBits & ~takeNegative);
+			std::memcpy(&r[i], &bits, sizeof bits);
+		}
+		return r;
+	}
+
 	// The ordinary super-ellipsoid whose octant on the sides of v's signs is the shape's piece there.
-	ShapeParams pieceToward(const ShapeParams& p, const Vec3& v) { return { octantHalfLengths(p, v), p.s1, p.s2 }; }
+	[[gnu::always_inline]] inline ShapeParams pieceToward(const ShapeParams& p, const Vec3& v)
+	{
+		return { selectBySign(v, p.halfLengths, negativeSideHalfLengths(p)), p.s1, p.s2 };
+	}
+
+	// The inverse half-lengths of the piece that holds y (from the octant origin), for an ellipsoid's pieces (the hot
+	// case): both sides' inverses taken before the side is known, which keeps the divisions off the chain from the
+	// point to its signs.
+	[[gnu::always_inline]] inline Vec3 pieceInverseHalfLengths(const ShapeParams& p, const Vec3& y)
+	{
+		return selectBySign(y, p.halfLengths.cwiseInverse(), negativeSideHalfLengths(p).cwiseInverse());
+	}
 
 	// The body-frame point at y from the octant origin: y itself (signed zeros kept) when that origin is the centre.
 	Vec3 fromOctantOrigin(const ShapeParams& p, const Vec3& y) { return hasOctantOffset(p) ? Vec3(y + p.octantOrigin) : y; }
@@ -309,17 +344,7 @@ std::string validationError(const Vec3& halfLengths, const Vec3& negativeHalfLen
 	                shapeIndexError("s2", s2) });
 }
 
-Vec3 polyOctantHalfLengths(const ShapeParams& p, const Vec3& v)
-{
-	// Picked by an index rather than a branch: the signs of the points of a contact search are unpredictable.
-	const Vec3 negative = negativeSideHalfLengths(p);
-	Vec3       h;
-	for (int i = 0; i < 3; ++i) {
-		const double sides[2] = { p.halfLengths[i], negative[i] };
-		h[i]                  = sides[v[i] < 0];
-	}
-	return h;
-}
+Vec3 polyOctantHalfLengths(const ShapeParams& p, const Vec3& v) { return selectBySign(v, p.halfLengths, negativeSideHalfLengths(p)); }
 
 double polySmallestHalfLength(const ShapeParams& p) { return std::min(p.halfLengths.minCoeff(), negativeSideHalfLengths(p).minCoeff()); }
 
@@ -337,12 +362,14 @@ namespace {
 	[[gnu::noinline]] double pieceGauge(const ShapeParams& p, const Vec3& x)
 	{
 		const Vec3 y = x - p.octantOrigin;
+		if (isEllipsoid(p)) return y.cwiseQuotient(pieceToward(p, y).halfLengths).norm(); // as ordinaryGauge's, bit for bit
 		return detail::ordinaryGauge(pieceToward(p, y), y);
 	}
 
 	[[gnu::noinline]] Potential pieceScaledPotential(const ShapeParams& p, const Vec3& x)
 	{
 		const Vec3 y = x - p.octantOrigin;
+		if (isEllipsoid(p)) return ellipsoidPotential(pieceInverseHalfLengths(p, y), y);
 		return detail::ordinaryScaledPotential(pieceToward(p, y), y);
 	}
 
@@ -391,10 +418,7 @@ Vec3 outwardNormal(const ShapeParams& p, const Vec3& x)
 Potential detail::ordinaryScaledPotential(const ShapeParams& p, const Vec3& x)
 {
 	const Vec3 invHalf = p.halfLengths.cwiseInverse();
-	if (isEllipsoid(p)) { // hot path: psi = |u|^2 - 1 exactly
-		const Vec3 u = x.cwiseProduct(invHalf);
-		return { u.squaredNorm() - 1, 2 * u.cwiseProduct(invHalf), Mat3((2 * invHalf.cwiseAbs2()).asDiagonal()) };
-	}
+	if (isEllipsoid(p)) return ellipsoidPotential(invHalf, x); // hot path
 	const GaugeDerivatives g = gaugeDerivatives(p, x, true);
 	if (g.value == 0) {
 		// The Hessian has no limit at the centre for indices > 2; return the ellipsoid's value (finite, positive definite).
