@@ -852,12 +852,13 @@ TEST(PolyBoundary, EllipsoidTriangleContactsHoldTheEdgesDeepestPoint)
 		const Vec3        up(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 0.2, 1));
 		const ShapeParams s = k % 2 ? polySuperellipsoid(up, Vec3(uniform(rng, 0.2, 1), uniform(rng, 0.2, 1), uniform(rng, 0.2, 1)), 2, 2)
 		                            : contacttest::shape(up[0], up[1], up[2], 2, 2);
-		Pose p;
-		p.orientation          = randomRotation(rng);
-		p.position             = Vec3(uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5), uniform(rng, -0.6, 0.6));
-		const Vec3 v[3]        = { Vec3(-1.2, -0.8, 0), Vec3(1.3, -0.7, 0), Vec3(0.1, 1.4, 0) };
-		const ContactPoint c   = superellipsoidTriangle(s, p, v[0], v[1], v[2]);
-		const double       ref = std::min({ smallestGaugeAlong(s, p, v[0], v[1]), smallestGaugeAlong(s, p, v[1], v[2]), smallestGaugeAlong(s, p, v[2], v[0]) });
+		Pose              p;
+		p.orientation           = randomRotation(rng);
+		p.position              = Vec3(uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5), uniform(rng, -0.6, 0.6));
+		const Vec3         v[3] = { Vec3(-1.2, -0.8, 0), Vec3(1.3, -0.7, 0), Vec3(0.1, 1.4, 0) };
+		const ContactPoint c    = superellipsoidTriangle(s, p, v[0], v[1], v[2]);
+		const double       ref
+		        = std::min({ smallestGaugeAlong(s, p, v[0], v[1]), smallestGaugeAlong(s, p, v[1], v[2]), smallestGaugeAlong(s, p, v[2], v[0]) });
 		if (!(c.depth > noContactDepth)) continue;
 		const double G = gauge(s, p.orientation.conjugate() * (c.point1 - p.position));
 		EXPECT_LE(G, ref + 1e-12) << k;
