@@ -37,11 +37,11 @@ namespace {
 				ends[j] = ends[j - 1];
 			ends[j] = crossing;
 		}
-		ends[n++] = 1;
+		ends[n++]                  = 1;
 		const Vec3 positiveWeights = s.halfLengths.cwiseAbs2().cwiseInverse(), negativeWeights = negativeSideHalfLengths(s).cwiseAbs2().cwiseInverse();
 		for (int k = 0; k + 1 < n; ++k) {
-			const Vec3 middle  = a + 0.5 * (ends[k] + ends[k + 1]) * e;
-			const Vec3 weights = (middle.array() < 0).select(negativeWeights, positiveWeights);
+			const Vec3   middle  = a + 0.5 * (ends[k] + ends[k + 1]) * e;
+			const Vec3   weights = (middle.array() < 0).select(negativeWeights, positiveWeights);
 			const double at0 = e.dot(weights.cwiseProduct(a)), rate = e.dot(weights.cwiseProduct(e)); // slope / 2 = at0 + t rate
 			const double from = at0 + ends[k] * rate, to = at0 + ends[k + 1] * rate;
 			if (from >= 0) return k == 0 ? a : Vec3(a + ends[k] * e);
