@@ -108,6 +108,13 @@ def polySuperellipsoidShape(halfLengths, shapeIndices=(2, 2)):
 	)
 
 
+def sixHalfLengths(shape):
+	"""The half-lengths of a :yref:`Superellipsoid` or :yref:`PolySuperellipsoid` shape along +x, -x, +y, -y, +z, -z of
+	its frame [m]: what :func:`polySuperellipsoidShape` takes."""
+	negative = shape.negativeHalfLengths if isinstance(shape, PolySuperellipsoid) else shape.halfLengths
+	return [float(h) for pair in zip(shape.halfLengths, negative) for h in pair]
+
+
 def polySuperellipsoid(center, halfLengths, shapeIndices=(2, 2), orientation=Quaternion.Identity, material=-1, fixed=False, color=None, wire=False, mask=1):
 	"""Create a poly-super-ellipsoid body (Zhao & Zhao 2019): eight octant pieces sharing the shape indices, each with the
 	half-lengths of its sides, e.g. an egg ``(0.01, 0.01, 0.01, 0.01, 0.012, 0.018)``. Mass and inertia are exact for

@@ -91,6 +91,8 @@ from yade import O
 from yade.minieigenHP import Quaternion, Vector3
 from yade.wrapper import PolySuperellipsoid, PyRunner, Sphere, Superellipsoid
 
+from .bodies import sixHalfLengths
+
 DEFAULT_SUBDIVISIONS = 5
 """Default mesh cells along a particle's shortest half-length (enclosed volume 2.3 to 4.2 % below the exact one, see
 the module docstring)."""
@@ -763,8 +765,7 @@ def textExport(path, ids=None):
 		q = state.ori
 		pose = [*_vec(state.pos), q[3], q[0], q[1], q[2]]
 		if isinstance(shape, PolySuperellipsoid):
-			sides = [h for pair in zip(_vec(shape.halfLengths), _vec(shape.negativeHalfLengths)) for h in pair]
-			rows.append(['pse'] + pose + sides + [shape.shapeIndices[0], shape.shapeIndices[1]])
+			rows.append(['pse'] + pose + sixHalfLengths(shape) + [shape.shapeIndices[0], shape.shapeIndices[1]])
 		elif isinstance(shape, Superellipsoid):
 			rows.append(['se'] + pose + list(_vec(shape.halfLengths)) + [shape.shapeIndices[0], shape.shapeIndices[1]])
 		elif body.isClump:

@@ -366,6 +366,7 @@ def _polyCheck():
 
 	# (k) pack.cloud places them: inside the box, apart, with their mass
 	from superellipsoid import pack
+	from superellipsoid.bodies import sixHalfLengths
 	newScene()
 	lower, upper = np.zeros(3), np.array([0.12, 0.12, 0.12])
 	mixture = [(2, SHAPES['egg'][0], SHAPES['egg'][1]), (1, SHAPES['grain'][0], SHAPES['grain'][1]), (1, (0.008, 0.006, 0.005), (3.0, 3.0))]
@@ -373,14 +374,9 @@ def _polyCheck():
 	bodies = [O.bodies[i] for i in ids]
 	polyBodies = [b for b in bodies if isinstance(b.shape, PolySuperellipsoid)]
 	check(len(polyBodies) > 30, "only %d of 60 bodies are poly-super-ellipsoids" % len(polyBodies))
-	sixOf = {tuple(half): (half, indices) for _, half, indices in mixture if len(half) == 6}
 
 	def surfaceOf(body):
-		if isinstance(body.shape, PolySuperellipsoid):
-			half = [h for pair in zip(body.shape.halfLengths, body.shape.negativeHalfLengths) for h in pair]
-			return globalSurface(body, half, tuple(body.shape.shapeIndices), 30), (half, tuple(body.shape.shapeIndices))
-		a, b_, c = body.shape.halfLengths
-		six = (a, a, b_, b_, c, c)
+		six = sixHalfLengths(body.shape)
 		return globalSurface(body, six, tuple(body.shape.shapeIndices), 30), (six, tuple(body.shape.shapeIndices))
 
 	surfaces = [surfaceOf(b) for b in bodies]

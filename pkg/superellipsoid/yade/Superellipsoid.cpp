@@ -226,9 +226,9 @@ namespace {
 		std::map<EdgeKey, std::vector<FacetEdge>> edges;
 		for (const auto& b : *scene.bodies) {
 			if (!b) continue;
-			const auto* f = dynamic_cast<const Facet*>(b->shape.get());
-			if (!f) continue;
-			Vector3r v[3];
+			if (!isFacet(*b)) continue;
+			const auto* f = static_cast<const Facet*>(b->shape.get());
+			Vector3r    v[3];
 			for (int i = 0; i < 3; ++i)
 				v[i] = b->state->pos + b->state->ori * f->vertices[i];
 			const Vector3r n = (v[1] - v[0]).cross(v[2] - v[0]).normalized();
@@ -250,8 +250,7 @@ namespace {
 	{
 		size_t signature = scene.bodies->size();
 		for (const auto& b : *scene.bodies)
-			if (b && dynamic_cast<const Facet*>(b->shape.get()))
-				signature = signature * 1000003u ^ (size_t(b->id) * 31u + reinterpret_cast<std::uintptr_t>(b.get()));
+			if (b && isFacet(*b)) signature = signature * 1000003u ^ (size_t(b->id) * 31u + reinterpret_cast<std::uintptr_t>(b.get()));
 		return signature;
 	}
 }
@@ -354,7 +353,7 @@ void SuperellipsoidCollider::recordRestingFacets()
 	facetAtRest.assign(scene->bodies->size(), 0);
 	if (!(verletDist > 0) || scene->isPeriodic) return;
 	for (const auto& b : *scene->bodies) {
-		if (!b || b->isDynamic() || !dynamic_cast<const Facet*>(b->shape.get())) continue;
+		if (!b || b->isDynamic() || !isFacet(*b)) continue;
 		const State& s = *b->state;
 		if (s.vel != Vector3r::Zero() || s.angVel != Vector3r::Zero()) continue;
 		const auto& v = static_cast<const Facet&>(*b->shape).vertices;

@@ -345,11 +345,11 @@ namespace {
 	struct Particle {
 		sqmath::ShapeParams   params;
 		Real                  boundingRadius;
-		bool                  isSphere;
-		const Superellipsoid* shape;
+		const Superellipsoid* shape; // null for a sphere
+		bool                  isSphere() const { return shape == nullptr; }
 	};
-	Particle particleOf(const Superellipsoid& s) { return { s.params(), s.boundingRadius(), false, &s }; }
-	Particle particleOf(const Sphere& s) { return { sphereAsSuperellipsoid(s.radius), s.radius, true, nullptr }; }
+	Particle particleOf(const Superellipsoid& s) { return { s.params(), s.boundingRadius(), &s }; }
+	Particle particleOf(const Sphere& s) { return { sphereAsSuperellipsoid(s.radius), s.radius, nullptr }; }
 
 	template <class Functor>
 	bool storeBoundaryContact(
@@ -374,10 +374,10 @@ namespace {
 		const sqmath::HertzRadii radii = kept ? *kept
 		                                      : functor.hertzRadiiFor(
 		                                              sqmath::ContactSurface {},
-		                                              sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere),
+		                                              sqmath::surfaceAt(particle.params, pose, contact.point2, particle.isSphere()),
 		                                              contact,
 		                                              particle.boundingRadius);
-		if (!functor.store(contact, s1, s2, shift2, radii, particle.isSphere, force, c)) return false;
+		if (!functor.store(contact, s1, s2, shift2, radii, particle.isSphere(), force, c)) return false;
 		if (!kept) rememberRadii(c->geom, sqmath::Vec3::Zero(), local, contact.depth > 0 && !radii.dependsOnDepth);
 		return true;
 	}
@@ -430,7 +430,7 @@ namespace {
 	{
 		const State& s         = *body.state;
 		const Real   displaced = (s.pos - body.bound->refPos).norm();
-		if (particle.isSphere) return sqmath::strideTravel(displaced, body.bound->sweepLength, 0, 0, particle.boundingRadius);
+		if (particle.isSphere()) return sqmath::strideTravel(displaced, body.bound->sweepLength, 0, 0, particle.boundingRadius);
 		const auto* ref    = stride.boundOrientations;
 		const bool  known  = ref && size_t(body.id) < ref->size();
 		const Real  turned = known ? 2 * std::acos(std::min(Real(1), std::abs((*ref)[body.id].dot(s.ori)))) : M_PI;

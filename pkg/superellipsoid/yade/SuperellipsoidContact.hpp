@@ -15,6 +15,10 @@
 
 namespace yade {
 
+// Whether a body is a facet, for every test of the plugin (the contacts, the collider's stride, the coplanar table): the
+// class index costs a virtual call, a dynamic_cast across YADE's libraries compares type names.
+inline bool isFacet(const Body& b) { return b.shape && b.shape->getClassIndex() == Facet::getClassIndexStatic(); }
+
 class SuperellipsoidGeom : public GenericSpheresContact {
 public:
 	virtual ~SuperellipsoidGeom() = default;

@@ -135,10 +135,6 @@ namespace {
 		}
 	}
 
-	// Whether a body is a facet: the class index costs a virtual call, a dynamic_cast across YADE's libraries compares
-	// type names.
-	bool isFacet(const Body& b) { return b.shape && b.shape->getClassIndex() == Facet::getClassIndexStatic(); }
-
 	// Mass of the body that moves: a clump member's clump carries the mass.
 	// The body whose mass a contact of `b` moves: its clump, or itself (also for a member whose clump this scene lacks, as
 	// a yade.mpy subdomain holding a mirror of another subdomain's member).
