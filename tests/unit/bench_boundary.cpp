@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace sqmath;
@@ -79,29 +80,34 @@ std::vector<Placed> placements(
 	return out;
 }
 
+// Times one kind of boundary (its contact function, the face test of its deepest point, the spread of the positions)
+// on ordinary and poly placements alike, and prints the ratio.
+void compare(
+        const char*                                       name,
+        double                                            index,
+        bool                                              face,
+        const std::function<ContactPoint(const Placed&)>& contact,
+        const std::function<bool(const Vec3&)>&           onFace,
+        double                                            spread)
+{
+	const int  n       = 2000;
+	const auto depthOf = [&contact](const Placed& k) { return contact(k).depth; };
+	const auto cost    = benchsupport::pairedCost(
+                placements(index, false, n, face, contact, onFace, spread), placements(index, true, n, face, contact, onFace, spread), depthOf);
+	benchsupport::printPairedCost((std::string(name) + (face ? " face" : " edge")).c_str(), cost);
+}
+
 } // namespace
 
 int main()
 {
 	const auto onTriangle = [](const Placed& k) { return superellipsoidTriangle(k.shape, k.pose, triangle[0], triangle[1], triangle[2]); };
 	const auto onBox      = [](const Placed& k) { return superellipsoidBox(k.shape, k.pose, Vec3::Zero(), boxOrientation, boxHalf); };
-	const int  n          = 2000;
 	for (const double index : { 2.0, 4.0, 8.0 }) {
-		std::printf("s = %g (%d overlapping placements of each kind)\n", index, n);
+		std::printf("s = %g (2000 overlapping placements of each kind)\n", index);
 		for (const bool face : { true, false }) {
-			const auto depth = [](const auto& contact) { return [&contact](const Placed& k) { return contact(k).depth; }; };
-			benchsupport::printPairedCost(
-			        face ? "triangle face" : "triangle edge",
-			        benchsupport::pairedCost(
-			                placements(index, false, n, face, onTriangle, onTriangleFace, 1.5),
-			                placements(index, true, n, face, onTriangle, onTriangleFace, 1.5),
-			                depth(onTriangle)));
-			benchsupport::printPairedCost(
-			        face ? "box face" : "box edge",
-			        benchsupport::pairedCost(
-			                placements(index, false, n, face, onBox, onBoxFace, 2.2),
-			                placements(index, true, n, face, onBox, onBoxFace, 2.2),
-			                depth(onBox)));
+			compare("triangle", index, face, onTriangle, onTriangleFace, 1.5);
+			compare("box", index, face, onBox, onBoxFace, 2.2);
 		}
 	}
 	return 0;
