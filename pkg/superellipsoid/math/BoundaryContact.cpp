@@ -54,7 +54,7 @@ namespace {
 	// monotone: Newton on the slope, safeguarded by bisection of the bracket [0, 1].
 	Vec3 segmentMinimiser(const ShapeParams& s, const Vec3& a, const Vec3& b, double guess, double tolLength)
 	{
-		if (s.s1 == 2 && s.s2 == 2) return ellipsoidSegmentMinimiser(s, a, b);
+		if (isEllipsoid(s)) return ellipsoidSegmentMinimiser(s, a, b);
 		const Vec3 e     = b - a;
 		const auto slope = [&](double t) { return scaledPotential(s, a + t * e).gradient.dot(e); };
 		if (slope(0) >= 0) return a;

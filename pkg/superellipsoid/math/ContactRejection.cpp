@@ -19,7 +19,7 @@ namespace {
 	// component for an ordinary ellipsoid (whose enlarged box holds it with margin to spare), else the box's corner.
 	template <class Shapes> double enclosingRadius(const ShapeParams& s, const Vec3& e)
 	{
-		return ordinaryShape<Shapes>(s) && s.s1 == 2 && s.s2 == 2 ? e.maxCoeff() : e.norm();
+		return ordinaryShape<Shapes>(s) && isEllipsoid(s) ? e.maxCoeff() : e.norm();
 	}
 
 	// Half-extents of the box about the centre of mass, along the body axes, that holds the shape enlarged by margin:

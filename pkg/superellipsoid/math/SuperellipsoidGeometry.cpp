@@ -203,8 +203,6 @@ namespace {
 		return out;
 	}
 
-	bool isEllipsoid(const ShapeParams& p) { return p.s1 == 2 && p.s2 == 2; }
-
 	// An ellipsoid's scaled potential from its inverse half-lengths: psi = |u|^2 - 1 exactly.
 	[[gnu::always_inline]] inline Potential ellipsoidPotential(const Vec3& invHalf, const Vec3& x)
 	{
@@ -362,7 +360,6 @@ namespace {
 	[[gnu::noinline]] double pieceGauge(const ShapeParams& p, const Vec3& x)
 	{
 		const Vec3 y = x - p.octantOrigin;
-		if (isEllipsoid(p)) return y.cwiseQuotient(pieceToward(p, y).halfLengths).norm(); // as ordinaryGauge's, bit for bit
 		return detail::ordinaryGauge(pieceToward(p, y), y);
 	}
 

@@ -63,6 +63,9 @@ double        polySmallestHalfLength(const ShapeParams& p);
 inline double smallestHalfLength(const ShapeParams& p) { return isOrdinary(p) ? p.halfLengths.minCoeff() : polySmallestHalfLength(p); }
 inline double largestHalfLength(const ShapeParams& p) { return std::max(p.halfLengths.maxCoeff(), p.negativeHalfLengths.maxCoeff()); } // a 0 never wins
 
+// Whether the shape is an ellipsoid (both indices 2), whose functions have closed forms.
+inline bool isEllipsoid(const ShapeParams& p) { return p.s1 == 2 && p.s2 == 2; }
+
 // Whether the pieces are mirror images of each other about the body's coordinate planes (the centre of mass at the origin).
 inline bool isMirrorSymmetric(const ShapeParams& p) { return isOrdinary(p) || (negativeSideHalfLengths(p) == p.halfLengths && p.octantOrigin == Vec3::Zero()); }
 
